@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+project(hvi VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# Dependencies: Debian packages only (../shared/NOTES.md says how each one is found).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
+
+# The solver library: one concept per file under solver/.
+file(GLOB HVI_SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/solver/*.cpp)
+add_library(hvi_solver STATIC ${HVI_SOLVER_SOURCES})
+target_include_directories(hvi_solver PUBLIC ${CMAKE_SOURCE_DIR}/solver)
+target_link_libraries(hvi_solver PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json hdf5::hdf5 Threads::Threads)
+target_compile_definitions(hvi_solver PUBLIC
+  HVI_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs"
+  HVI_VERSION="${PROJECT_VERSION}")
+
+# The one binary.
+file(GLOB HVI_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.cpp)
+add_executable(hvi ${HVI_APP_SOURCES})
+target_link_libraries(hvi PRIVATE hvi_solver)
+
+# Tests: every tests/test_*.cpp is one GoogleTest executable; each TEST is one ctest case.
+enable_testing()
+include(GoogleTest)
+file(GLOB HVI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cpp)
+foreach(test_source ${HVI_TEST_SOURCES})
+  get_filename_component(test_name ${test_source} NAME_WE)
+  add_executable(${test_name} ${test_source})
+  target_link_libraries(${test_name} PRIVATE hvi_solver GTest::gtest_main)
+  target_compile_definitions(${test_name} PRIVATE HVI_BINARY="$<TARGET_FILE:hvi>"
+                                                  HVI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(${test_name} hvi)
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endforeach()
+
+# Benchmarks print figures; they are not tests.
+file(GLOB HVI_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+foreach(bench_source ${HVI_BENCH_SOURCES})
+  get_filename_component(bench_name ${bench_source} NAME_WE)
+  add_executable(${bench_name} ${bench_source})
+  target_link_libraries(${bench_name} PRIVATE hvi_solver)
+endforeach()

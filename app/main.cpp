@@ -1,0 +1,199 @@
+// The hvi command line (SPEC §8). A thin driver: parse arguments, load and validate the scene,
+// call hvi::run, report. Bad input exits 2 with one line on stderr and writes nothing.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "config_error.hpp"
+#include "run_result_json.hpp"
+#include "scene_io.hpp"
+#include "solver.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int exit_ok = 0, exit_run_error = 1, exit_bad_input = 2;
+
+const char* const usage =
+    "usage: hvi run SCENE.json [--set key.path=value ...] [--out DIR] [--json]\n"
+    "       hvi campaign CAMPAIGN.json [--db FILE] [--jobs N] [--set key.path=value ...]\n"
+    "       hvi ble [--db FILE] [--campaign ID] [--json]\n"
+    "       hvi serve [--db FILE] [--host 127.0.0.1] [--port 8080] [--workers N]\n"
+    "       hvi --version | help\n"
+    "\n"
+    "run: simulate one scene (docs/scene-format.md). --set overrides a field of the scene file by its\n"
+    "dotted path (value read as JSON if it parses, else as a string); --out DIR (default\n"
+    "out/<scene name>) receives summary.json, scene.json and, if output.hdf5, run.h5; --json prints\n"
+    "the result as one JSON object on stdout. Exit status: 0 ok, 1 run error, 2 bad input.\n";
+
+struct RunArgs {
+  std::string scene_path;
+  std::vector<std::string> overrides;
+  std::string out_dir;
+  bool json = false;
+};
+
+// Throws ConfigError for an unknown option or a missing value: bad input, exit 2.
+RunArgs parse_run_args(const std::vector<std::string>& args) {
+  RunArgs parsed;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    const auto value = [&](const std::string& option) -> std::string {
+      if (arg.size() > option.size() && arg.compare(0, option.size() + 1, option + "=") == 0)
+        return arg.substr(option.size() + 1);  // --out=DIR
+      if (i + 1 >= args.size()) throw hvi::ConfigError(option, "needs a value");
+      return args[++i];
+    };
+    if (arg == "--set" || arg.rfind("--set=", 0) == 0) {
+      parsed.overrides.push_back(value("--set"));
+    } else if (arg == "--out" || arg.rfind("--out=", 0) == 0) {
+      parsed.out_dir = value("--out");
+      if (parsed.out_dir.empty()) throw hvi::ConfigError("--out", "must not be empty");
+    } else if (arg == "--json") {
+      parsed.json = true;
+    } else if (arg.size() > 1 && arg[0] == '-') {
+      throw hvi::ConfigError(arg, "unknown option for hvi run");
+    } else if (parsed.scene_path.empty()) {
+      parsed.scene_path = arg;
+    } else {
+      throw hvi::ConfigError(arg, "unexpected argument (one scene file per run)");
+    }
+  }
+  if (parsed.scene_path.empty()) throw hvi::ConfigError("SCENE.json", "missing (hvi run SCENE.json ...)");
+  return parsed;
+}
+
+// tmp + rename: a reader never sees a half-written summary.
+void write_json_atomically(const fs::path& path, const nlohmann::json& value) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << value.dump(2) << "\n";
+    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+std::string format_value(const std::optional<double>& x, const char* unit) {
+  if (!x) return "not measured";
+  char text[64];
+  std::snprintf(text, sizeof text, "%.4g%s", *x, unit);
+  return text;
+}
+
+void print_summary(const hvi::RunResult& r) {
+  std::printf("status            %s%s%s\n", r.status.c_str(), r.status == "ok" ? "" : ": ", r.error.c_str());
+  std::printf("stop reason       %s\n", r.stop_reason.c_str());
+  std::printf("simulated time    %.4g us\n", r.time * 1e6);
+  std::printf("steps             %ld (final dt %.4g ns, min dt %.4g ns)\n", r.steps, r.final_dt * 1e9,
+              r.min_dt * 1e9);
+  std::printf("elements          %d (nodes %d, particles %d)\n", r.elements, r.nodes, r.particles);
+  std::printf("energy error      %.3e (momentum error %.3e, hourglass %.3g%% of internal)\n", r.energy_error,
+              r.momentum_error, 100 * r.hourglass_fraction);
+  std::printf("wall time         %.3f s (%.4g us per element per cycle)\n", r.wall_s, r.us_per_element_cycle);
+  const hvi::Measurements& m = r.measurements;
+  std::printf("residual velocity %s\n", format_value(m.residual_velocity_pct, " %").c_str());
+  std::printf("hole diameter     %s\n", format_value(m.hole_diameter_mm, " mm").c_str());
+  std::printf("cloud diameter    %s\n", format_value(m.cloud_diameter_mm, " mm").c_str());
+  std::printf("converted         %s (by temperature: %s)\n", format_value(m.converted_pct, " %").c_str(),
+              format_value(m.converted_by_temperature_pct, " %").c_str());
+  for (const std::string& w : r.warnings) std::printf("warning           %s\n", w.c_str());
+  std::printf("hdf5              %s\n", r.hdf5_path.empty() ? "(none)" : r.hdf5_path.c_str());
+}
+
+int run_and_report(const RunArgs& parsed, const hvi::Scene& scene, const nlohmann::json& resolved,
+                   const fs::path& out_dir);
+
+int command_run(const std::vector<std::string>& args) {
+  RunArgs parsed;
+  hvi::Scene scene;
+  nlohmann::json resolved;
+  fs::path out_dir;
+  // Everything that can be bad input is checked here, before anything is written.
+  try {
+    parsed = parse_run_args(args);
+    resolved = hvi::resolved_scene_json(parsed.scene_path, parsed.overrides);
+    scene = hvi::scene_from_json(resolved, fs::path(parsed.scene_path).stem().string());
+    scene.source_path = parsed.scene_path;
+    out_dir = parsed.out_dir.empty() ? fs::path("out") / scene.name : fs::path(parsed.out_dir);
+    std::error_code ec;
+    fs::create_directories(out_dir, ec);
+    if (ec)
+      throw hvi::ConfigError("--out", "cannot create directory " + out_dir.string() + ": " + ec.message());
+  } catch (const hvi::ConfigError& e) {
+    std::cerr << "hvi: error: " << e.what() << "\n";
+    return exit_bad_input;
+  }
+  try {
+    return run_and_report(parsed, scene, resolved, out_dir);
+  } catch (const std::exception& e) {  // an output file could not be written
+    std::cerr << "hvi: error: " << e.what() << "\n";
+    return exit_run_error;
+  }
+}
+
+int run_and_report(const RunArgs& parsed, const hvi::Scene& scene, const nlohmann::json& resolved,
+                   const fs::path& out_dir) {
+  // The scene as run, overrides applied: the run can be repeated from its output directory.
+  write_json_atomically(out_dir / "scene.json", resolved);
+
+  hvi::RunOptions options;
+  if (scene.output.hdf5) options.output_dir = out_dir.string();
+  auto last_report = std::chrono::steady_clock::now();
+  options.progress = [&last_report](double t, double end) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_report < std::chrono::seconds(2)) return;  // a line every 2 s is enough to watch
+    last_report = now;
+    std::fprintf(stderr, "t = %.4g/%.4g us\n", t * 1e6, end * 1e6);
+  };
+
+  hvi::RunResult result;
+  try {
+    result = hvi::run(scene, options);
+  } catch (const std::exception& e) {
+    // hvi::run reports numerical failure as a result; an exception is a bug, still reported as a run.
+    result.status = "error";
+    result.error = std::string("solver exception: ") + e.what();
+    result.stop_reason = "exception";
+  }
+
+  const nlohmann::json summary = hvi::to_json(result);
+  write_json_atomically(out_dir / "summary.json", summary);
+  if (parsed.json)
+    std::cout << summary.dump(2) << std::endl;
+  else
+    print_summary(result);
+  return result.status == "ok" ? exit_ok : exit_run_error;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    std::cerr << usage;
+    return exit_bad_input;
+  }
+  const std::string& command = args.front();
+  if (command == "--version" || command == "version") {
+    std::cout << "hvi " << HVI_VERSION << "\n";
+    return exit_ok;
+  }
+  if (command == "help" || command == "--help" || command == "-h") {
+    std::cout << usage;
+    return exit_ok;
+  }
+  if (command == "run") return command_run({args.begin() + 1, args.end()});
+  if (command == "campaign" || command == "ble" || command == "serve" || command == "validate" ||
+      command == "study") {
+    std::cerr << "hvi: " << command << ": not implemented yet\n";
+    return exit_bad_input;
+  }
+  std::cerr << "hvi: error: " << command << ": unknown command (see hvi help)\n";
+  return exit_bad_input;
+}

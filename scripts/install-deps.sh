@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs every build and test dependency of hvi from Debian 12 packages (see ../shared/NOTES.md).
+set -euo pipefail
+packages=(cmake g++ make pkg-config
+          libeigen3-dev libhdf5-dev libsqlite3-dev libcpp-httplib-dev nlohmann-json3-dev libgtest-dev
+          hdf5-tools python3-h5py)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq "${missing[@]}"
+fi

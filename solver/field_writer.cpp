@@ -1,0 +1,495 @@
+// HDF5 + XDMF output of one run (SPEC §7); layout in field_writer.hpp.
+//
+// Everything goes to `<name>.tmp` files first; close() finishes both and renames them into
+// place, so a reader never sees a half-written file and an aborted run leaves nothing behind.
+// HDF5's automatic error printing is switched off around every call into it: failures are
+// reported once, as std::runtime_error naming the file and the object, with HDF5's own reason.
+#include "field_writer.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+#include <utility>
+
+namespace hvi {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Switches HDF5's stderr error printing off for one scope and puts the caller's handler back
+// after (the setting is per thread in this thread-safe build, so other threads are unaffected).
+class SilenceHdf5Errors {
+ public:
+  SilenceHdf5Errors() {
+    H5Eget_auto2(H5E_DEFAULT, &saved_func_, &saved_data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~SilenceHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, saved_func_, saved_data_); }
+  SilenceHdf5Errors(const SilenceHdf5Errors&) = delete;
+  SilenceHdf5Errors& operator=(const SilenceHdf5Errors&) = delete;
+
+ private:
+  H5E_auto2_t saved_func_ = nullptr;
+  void* saved_data_ = nullptr;
+};
+
+// The innermost message on HDF5's error stack (where the failure was detected), then cleared.
+std::string hdf5_reason() {
+  std::string reason;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_UPWARD,
+      [](unsigned, const H5E_error2_t* err, void* out) -> herr_t {
+        auto* text = static_cast<std::string*>(out);
+        if (text->empty() && err->desc != nullptr) *text = err->desc;
+        return 0;
+      },
+      &reason);
+  H5Eclear2(H5E_DEFAULT);
+  return reason.empty() ? std::string("unknown HDF5 error") : reason;
+}
+
+// One HDF5 identifier, closed with its own close function when it goes out of scope.
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  hid_t get() const { return id_; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+// Units of an element field, read from the suffix of its name (STYLE: units in field names).
+// Longer suffixes first, so "velocity_m_s" is m/s and not s.
+const char* units_from_name(std::string_view name) {
+  static constexpr std::pair<std::string_view, const char*> kSuffixes[] = {
+      {"_kg_m3", "kg/m^3"}, {"_j_kg", "J/kg"}, {"_m_s", "m/s"}, {"_mpa", "MPa"}, {"_gpa", "GPa"},
+      {"_pa", "Pa"},        {"_k", "K"},       {"_m", "m"},     {"_s", "s"},
+  };
+  for (const auto& [suffix, units] : kSuffixes) {
+    if (name.size() > suffix.size() && name.ends_with(suffix)) return units;
+  }
+  return nullptr;
+}
+
+// Field names become HDF5 link names and XML attribute values: keep them to [A-Za-z0-9_].
+bool is_plain_name(std::string_view name) {
+  if (name.empty()) return false;
+  for (char c : name) {
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+// Names the writer itself uses in a snapshot group or in the XDMF attribute list.
+bool is_reserved_name(std::string_view name) {
+  return name == "coordinates" || name == "velocity" || name == "velocity_r" ||
+         name == "velocity_z" || name == "alive" || name == "part";
+}
+
+std::string xml_escape(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+// Shortest text that reads back as the same double.
+std::string exact_decimal(double value) {
+  char buf[32];
+  const auto result = std::to_chars(buf, buf + sizeof buf, value);
+  return std::string(buf, result.ptr);
+}
+
+std::string snapshot_group_name(int index) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%03d", index);
+  return buf;
+}
+
+fs::path with_suffix(const fs::path& path, const char* suffix) {
+  fs::path out = path;
+  out += suffix;
+  return out;
+}
+
+}  // namespace
+
+struct FieldWriter::Impl {
+  // What the XDMF needs to know about one written snapshot.
+  struct SnapshotRecord {
+    std::string group;
+    double time = 0;
+    bool has_alive = false;
+    std::vector<std::string> fields;
+  };
+
+  fs::path h5_path, xdmf_path, h5_tmp, xdmf_tmp;
+  hid_t file = -1;
+  int num_elems = 0;
+  int num_nodes = -1;             // fixed by the first snapshot
+  std::vector<int> connectivity;  // written once to /mesh, checked unchanged after
+  std::vector<SnapshotRecord> snapshots;
+  bool history_written = false;
+  bool closed = false;
+
+  ~Impl() {
+    SilenceHdf5Errors quiet;
+    if (file >= 0) H5Fclose(file);
+    if (!closed) {
+      std::error_code ignored;
+      fs::remove(h5_tmp, ignored);
+      fs::remove(xdmf_tmp, ignored);
+    }
+  }
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error("FieldWriter: " + what + " (" + h5_path.string() + ")");
+  }
+  [[noreturn]] void fail_hdf5(const std::string& what) const { fail(what + ": " + hdf5_reason()); }
+  void require_open(const char* call) const {
+    if (closed) fail(std::string(call) + " after close()");
+  }
+
+  hid_t check(hid_t id, const std::string& what) const {
+    if (id < 0) fail_hdf5(what);
+    return id;
+  }
+  void check(herr_t status, const std::string& what) const {
+    if (status < 0) fail_hdf5(what);
+  }
+
+  Handle create_group(hid_t parent, const std::string& name) const {
+    return Handle(check(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                        "cannot create group " + name),
+                  H5Gclose);
+  }
+
+  void write_string_attribute(hid_t object, const char* name, const std::string& value,
+                              const std::string& where) const {
+    // Variable-length UTF-8, which h5py returns as str (fixed-length would come back as bytes).
+    Handle type(check(H5Tcopy(H5T_C_S1), "cannot make string type"), H5Tclose);
+    check(H5Tset_size(type.get(), H5T_VARIABLE), "cannot size string type");
+    check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "cannot set string encoding");
+    const char* text = value.c_str();
+    Handle space(check(H5Screate(H5S_SCALAR), "cannot make dataspace"), H5Sclose);
+    Handle attr(check(H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                      "cannot create attribute " + where + "@" + name),
+                H5Aclose);
+    check(H5Awrite(attr.get(), type.get(), &text), "cannot write attribute " + where + "@" + name);
+  }
+
+  void write_double_attribute(hid_t object, const char* name, double value,
+                              const std::string& where) const {
+    Handle space(check(H5Screate(H5S_SCALAR), "cannot make dataspace"), H5Sclose);
+    Handle attr(
+        check(H5Acreate2(object, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              "cannot create attribute " + where + "@" + name),
+        H5Aclose);
+    check(H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value),
+          "cannot write attribute " + where + "@" + name);
+  }
+
+  // One dataset of `dims` (1-D or 2-D), stored little-endian (f64 / i32) whatever the host.
+  void write_dataset(hid_t parent, const std::string& name, const std::string& where,
+                     std::initializer_list<hsize_t> dims, bool integer, const void* data,
+                     const char* units) const {
+    const std::vector<hsize_t> shape(dims);
+    Handle space(check(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr),
+                       "cannot make dataspace for " + where),
+                 H5Sclose);
+    Handle dset(check(H5Dcreate2(parent, name.c_str(), integer ? H5T_STD_I32LE : H5T_IEEE_F64LE,
+                                 space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      "cannot create dataset " + where),
+                H5Dclose);
+    hsize_t count = 1;
+    for (hsize_t d : shape) count *= d;
+    if (count > 0) {  // an empty column may come with no buffer at all, which H5Dwrite refuses
+      check(H5Dwrite(dset.get(), integer ? H5T_NATIVE_INT : H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL,
+                     H5P_DEFAULT, data),
+            "cannot write dataset " + where);
+    }
+    if (units != nullptr) write_string_attribute(dset.get(), "units", units, where);
+  }
+
+  void write_xdmf() const;
+};
+
+FieldWriter::FieldWriter(std::string path, const int* elem_part, int num_elems)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& w = *impl_;
+  w.h5_path = fs::path(std::move(path));
+  w.xdmf_path = fs::path(w.h5_path).replace_extension(".xdmf");
+  w.h5_tmp = with_suffix(w.h5_path, ".tmp");
+  w.xdmf_tmp = with_suffix(w.xdmf_path, ".tmp");
+  w.num_elems = num_elems;
+  if (w.h5_path.filename().empty()) w.fail("output path names no file");
+  if (w.xdmf_path == w.h5_path) w.fail("output path must not end in .xdmf");
+  if (num_elems <= 0) w.fail("mesh has no elements");
+  if (elem_part == nullptr) w.fail("element parts missing");
+
+  SilenceHdf5Errors quiet;
+  Handle fapl(w.check(H5Pcreate(H5P_FILE_ACCESS), "cannot make file access list"), H5Pclose);
+  // Strong close: H5Fclose really closes the file, even if some object were left open.
+  w.check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG), "cannot set close degree");
+  // Don't fail on file systems without POSIX locks (network mounts); nobody else opens a .tmp.
+  w.check(H5Pset_file_locking(fapl.get(), false, true), "cannot set file locking");
+  w.file = w.check(H5Fcreate(w.h5_tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
+                   "cannot create " + w.h5_tmp.string());
+
+  w.write_string_attribute(w.file, "description",
+                           "hvi run output: axisymmetric fields (r, z) and time histories; "
+                           "energies and momenta per radian",
+                           "/");
+  Handle mesh = w.create_group(w.file, "mesh");
+  w.write_dataset(mesh.get(), "part", "/mesh/part", {hsize_t(num_elems)}, true, elem_part, nullptr);
+  w.create_group(w.file, "snapshots");
+  w.create_group(w.file, "history");
+}
+
+FieldWriter::~FieldWriter() = default;  // Impl removes the temp files unless close() finished
+
+void FieldWriter::write_snapshot(const SnapshotView& view) {
+  Impl& w = *impl_;
+  w.require_open("write_snapshot");
+  const std::string group_name = snapshot_group_name(static_cast<int>(w.snapshots.size()));
+  const std::string where = "/snapshots/" + group_name;
+  if (!std::isfinite(view.time)) w.fail(where + ": time is not finite");
+  if (view.num_nodes <= 0) w.fail(where + ": no nodes");
+  if (!view.r || !view.z || !view.vr || !view.vz)
+    w.fail(where + ": coordinates or velocity missing");
+  if (view.num_elems != w.num_elems) {
+    w.fail(where + ": " + std::to_string(view.num_elems) + " elements, writer was made for " +
+           std::to_string(w.num_elems));
+  }
+  if (view.connectivity == nullptr) w.fail(where + ": connectivity missing");
+  // Checked before anything is written, so a rejected snapshot leaves the file as it was.
+  for (std::size_t i = 0; i < view.element_fields.size(); ++i) {
+    const NamedField& field = view.element_fields[i];
+    if (!is_plain_name(field.name) || is_reserved_name(field.name)) {
+      w.fail(where + ": bad element field name '" + field.name + "'");
+    }
+    if (field.values == nullptr) w.fail(where + ": no values for field " + field.name);
+    for (std::size_t j = 0; j < i; ++j) {
+      if (view.element_fields[j].name == field.name)
+        w.fail(where + ": field " + field.name + " given twice");
+    }
+  }
+
+  const std::size_t n_conn = std::size_t(w.num_elems) * 4;
+  SilenceHdf5Errors quiet;
+  if (w.snapshots.empty()) {
+    // The Lagrangian mesh keeps its connectivity (eroded elements are flagged by `alive`), so
+    // it is stored once and every XDMF grid points at the same /mesh/connectivity.
+    for (std::size_t i = 0; i < n_conn; ++i) {
+      const int node = view.connectivity[i];
+      if (node < 0 || node >= view.num_nodes) {
+        w.fail(where + ": connectivity names node " + std::to_string(node) + " of " +
+               std::to_string(view.num_nodes));
+      }
+    }
+    w.connectivity.assign(view.connectivity, view.connectivity + n_conn);
+    w.num_nodes = view.num_nodes;
+    Handle mesh(w.check(H5Gopen2(w.file, "mesh", H5P_DEFAULT), "cannot open /mesh"), H5Gclose);
+    w.write_dataset(mesh.get(), "connectivity", "/mesh/connectivity", {hsize_t(w.num_elems), 4},
+                    true, w.connectivity.data(), nullptr);
+  } else {
+    if (view.num_nodes != w.num_nodes) {
+      w.fail(where + ": " + std::to_string(view.num_nodes) + " nodes, first snapshot had " +
+             std::to_string(w.num_nodes));
+    }
+    if (!std::equal(w.connectivity.begin(), w.connectivity.end(), view.connectivity)) {
+      w.fail(where + ": connectivity differs from the first snapshot");
+    }
+  }
+
+  Handle snapshots(w.check(H5Gopen2(w.file, "snapshots", H5P_DEFAULT), "cannot open /snapshots"),
+                   H5Gclose);
+  Handle group = w.create_group(snapshots.get(), group_name);
+  w.write_double_attribute(group.get(), "time", view.time, where);
+  w.write_string_attribute(group.get(), "time_units", "s", where);
+
+  // Nodes x 2 rows (r, z) / (v_r, v_z): the solver keeps each component in its own array.
+  const std::size_t nodes = std::size_t(view.num_nodes);
+  std::vector<double> pairs(2 * nodes);
+  for (std::size_t i = 0; i < nodes; ++i) {
+    pairs[2 * i] = view.r[i];
+    pairs[2 * i + 1] = view.z[i];
+  }
+  w.write_dataset(group.get(), "coordinates", where + "/coordinates", {nodes, 2}, false,
+                  pairs.data(), "m");
+  for (std::size_t i = 0; i < nodes; ++i) {
+    pairs[2 * i] = view.vr[i];
+    pairs[2 * i + 1] = view.vz[i];
+  }
+  w.write_dataset(group.get(), "velocity", where + "/velocity", {nodes, 2}, false, pairs.data(),
+                  "m/s");
+
+  Impl::SnapshotRecord record{group_name, view.time, view.alive != nullptr, {}};
+  const hsize_t elems = hsize_t(w.num_elems);
+  if (view.alive != nullptr) {
+    w.write_dataset(group.get(), "alive", where + "/alive", {elems}, true, view.alive, nullptr);
+  }
+  for (const NamedField& field : view.element_fields) {
+    w.write_dataset(group.get(), field.name, where + "/" + field.name, {elems}, false, field.values,
+                    units_from_name(field.name));
+    record.fields.push_back(field.name);
+  }
+  w.snapshots.push_back(std::move(record));
+}
+
+void FieldWriter::write_history(const std::vector<HistorySample>& history) {
+  Impl& w = *impl_;
+  w.require_open("write_history");
+  if (w.history_written) w.fail("write_history called twice");
+  w.history_written = true;
+
+  // One column at a time: each is a contiguous 1-D dataset, as h5py users index it.
+  struct Column {
+    const char* name;
+    const char* units;
+    double (*value)(const HistorySample&);
+  };
+  static constexpr Column kColumns[] = {
+      {"time_s", "s", [](const HistorySample& s) { return s.time; }},
+      {"dt_s", "s", [](const HistorySample& s) { return s.dt; }},
+      {"kinetic_j", "J/rad", [](const HistorySample& s) { return s.energy.kinetic; }},
+      {"internal_j", "J/rad", [](const HistorySample& s) { return s.energy.internal; }},
+      {"hourglass_j", "J/rad", [](const HistorySample& s) { return s.energy.hourglass; }},
+      {"contact_j", "J/rad", [](const HistorySample& s) { return s.energy.contact; }},
+      {"total_j", "J/rad", [](const HistorySample& s) { return s.energy.total(); }},
+      {"momentum_z", "kg*m/s/rad", [](const HistorySample& s) { return s.momentum_z; }},
+  };
+
+  SilenceHdf5Errors quiet;
+  Handle group(w.check(H5Gopen2(w.file, "history", H5P_DEFAULT), "cannot open /history"), H5Gclose);
+  std::vector<double> column(history.size());
+  for (const Column& c : kColumns) {
+    for (std::size_t i = 0; i < history.size(); ++i) column[i] = c.value(history[i]);
+    w.write_dataset(group.get(), c.name, std::string("/history/") + c.name,
+                    {hsize_t(history.size())}, false, column.data(), c.units);
+  }
+}
+
+// XDMF 3 temporal collection, one Uniform grid per snapshot, all heavy data in the .h5
+// (referenced by its bare file name: the sidecar sits next to it). ParaView reads an XDMF
+// "Vector" only with 3 components, and our velocity is (nodes x 2); rather than pad the HDF5
+// data with zeros, each component is exposed as a Scalar through a HyperSlab of the velocity
+// column (velocity_r, velocity_z), which both ParaView readers (Xdmf and Xdmf3) support.
+// Geometry XY is read with z = 0 padding, so r is X and z is Y on screen.
+void FieldWriter::Impl::write_xdmf() const {
+  const std::string h5_name = xml_escape(h5_path.filename().string());
+  const std::string elems = std::to_string(num_elems);
+  const std::string nodes = std::to_string(num_nodes);
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\" ?>\n"
+    << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+    << "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
+    << "  <Domain>\n"
+    << "    <Grid Name=\"hvi\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const SnapshotRecord& s : snapshots) {
+    const std::string at = h5_name + ":/snapshots/" + s.group + "/";
+    x << "      <Grid Name=\"snapshot_" << s.group << "\" GridType=\"Uniform\">\n"
+      << "        <Time Value=\"" << exact_decimal(s.time) << "\"/>\n"
+      << "        <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"" << elems << "\">\n"
+      << "          <DataItem Dimensions=\"" << elems
+      << " 4\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">" << h5_name
+      << ":/mesh/connectivity</DataItem>\n"
+      << "        </Topology>\n"
+      << "        <Geometry GeometryType=\"XY\">\n"
+      << "          <DataItem Dimensions=\"" << nodes
+      << " 2\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << at
+      << "coordinates</DataItem>\n"
+      << "        </Geometry>\n";
+    const char* components[] = {"velocity_r", "velocity_z"};
+    for (int c = 0; c < 2; ++c) {
+      x << "        <Attribute Name=\"" << components[c]
+        << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+        << "          <DataItem ItemType=\"HyperSlab\" Dimensions=\"" << nodes << " 1\">\n"
+        << "            <DataItem Dimensions=\"3 2\" NumberType=\"Int\" Format=\"XML\">0 " << c
+        << " 1 1 " << nodes << " 1</DataItem>\n"
+        << "            <DataItem Dimensions=\"" << nodes
+        << " 2\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << at
+        << "velocity</DataItem>\n"
+        << "          </DataItem>\n"
+        << "        </Attribute>\n";
+    }
+    auto cell_attribute = [&](const std::string& name, const std::string& path, bool integer) {
+      x << "        <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+        << "          <DataItem Dimensions=\"" << elems << "\" NumberType=\""
+        << (integer ? "Int\" Precision=\"4" : "Float\" Precision=\"8") << "\" Format=\"HDF\">"
+        << path << "</DataItem>\n"
+        << "        </Attribute>\n";
+    };
+    cell_attribute("part", h5_name + ":/mesh/part", true);
+    if (s.has_alive) cell_attribute("alive", at + "alive", true);
+    for (const std::string& field : s.fields) cell_attribute(field, at + field, false);
+    x << "      </Grid>\n";
+  }
+  x << "    </Grid>\n"
+    << "  </Domain>\n"
+    << "</Xdmf>\n";
+
+  std::ofstream out(xdmf_tmp, std::ios::binary | std::ios::trunc);
+  if (!out) fail("cannot create " + xdmf_tmp.string());
+  out << x.str();
+  out.close();
+  if (!out) fail("cannot write " + xdmf_tmp.string());
+}
+
+void FieldWriter::close() {
+  Impl& w = *impl_;
+  if (w.closed) return;
+  if (w.file < 0) w.fail("close() retried after a failed close()");
+  {
+    SilenceHdf5Errors quiet;
+    const hid_t file = std::exchange(w.file, -1);
+    const herr_t flushed = H5Fflush(file, H5F_SCOPE_GLOBAL);
+    const herr_t closed = H5Fclose(file);
+    if (flushed < 0 || closed < 0) w.fail_hdf5("cannot finish " + w.h5_tmp.string());
+  }
+  w.write_xdmf();
+  std::error_code ec;
+  fs::rename(w.h5_tmp, w.h5_path, ec);
+  if (ec) w.fail("cannot rename " + w.h5_tmp.string() + ": " + ec.message());
+  fs::rename(w.xdmf_tmp, w.xdmf_path, ec);
+  if (ec) w.fail("cannot rename " + w.xdmf_tmp.string() + ": " + ec.message());
+  w.closed = true;
+}
+
+}  // namespace hvi

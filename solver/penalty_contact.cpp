@@ -1,0 +1,194 @@
+#include "penalty_contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace hvi {
+
+namespace {
+constexpr double kEndTolerance = 0.02;  // fraction of a segment length
+}  // namespace
+
+PenaltyContact::PenaltyContact(const NodeStore& nodes, const ElementStore& elems, int num_parts,
+                               double penalty_scale)
+    : surfaces_(num_parts), penalty_scale_(penalty_scale) {
+  // A boundary edge belongs to exactly one element; keep the element's (counter-clockwise)
+  // orientation so the outward normal is to the right of a -> b.
+  std::map<std::pair<int, int>, std::pair<int, std::array<int, 2>>> edges;
+  for (int e = 0; e < elems.size(); ++e) {
+    for (int i = 0; i < 4; ++i) {
+      const int a = elems.nodes[e][i], b = elems.nodes[e][(i + 1) & 3];
+      auto key = std::minmax(a, b);
+      auto [it, inserted] = edges.try_emplace({key.first, key.second}, 0, std::array<int, 2>{a, b});
+      it->second.first++;
+    }
+  }
+  const double axis_tol = 1e-12;
+  std::vector<char> on_surface(nodes.size(), 0);
+  for (const auto& [key, value] : edges) {
+    if (value.first != 1) continue;
+    const auto seg = value.second;
+    if (nodes.r[seg[0]] < axis_tol && nodes.r[seg[1]] < axis_tol) continue;  // symmetry axis
+    const int part = nodes.part[seg[0]];
+    surfaces_[part].segments.push_back(seg);
+    for (int n : seg) on_surface[n] = 1;
+  }
+  for (int n = 0; n < nodes.size(); ++n)
+    if (on_surface[n]) surfaces_[nodes.part[n]].nodes.push_back(n);
+}
+
+PenaltyContact::Box PenaltyContact::bounding_box(const NodeStore& nodes, int part, double pad) const {
+  Box b{std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(),
+        std::numeric_limits<double>::max(), -std::numeric_limits<double>::max()};
+  for (int n : surfaces_[part].nodes) {
+    b.r0 = std::min(b.r0, nodes.r[n]); b.r1 = std::max(b.r1, nodes.r[n]);
+    b.z0 = std::min(b.z0, nodes.z[n]); b.z1 = std::max(b.z1, nodes.z[n]);
+  }
+  b.r0 -= pad; b.r1 += pad; b.z0 -= pad; b.z1 += pad;
+  return b;
+}
+
+void PenaltyContact::build_grid(const NodeStore& nodes, int part) {
+  const auto& segs = surfaces_[part].segments;
+  segment_depth_.resize(segs.size());
+  double total = 0;
+  for (std::size_t s = 0; s < segs.size(); ++s) {
+    const int a = segs[s][0], b = segs[s][1];
+    const double len = std::hypot(nodes.r[b] - nodes.r[a], nodes.z[b] - nodes.z[a]);
+    // A node deeper than half a segment length is more likely behind another face of the part.
+    segment_depth_[s] = 0.5 * len;
+    total += len;
+  }
+  cell_ = 2.0 * total / std::max<std::size_t>(segs.size(), 1);
+  const Box box = bounding_box(nodes, part, cell_);
+  grid_r0_ = box.r0;
+  grid_z0_ = box.z0;
+  grid_nr_ = std::max(1, static_cast<int>((box.r1 - box.r0) / cell_) + 1);
+  grid_nz_ = std::max(1, static_cast<int>((box.z1 - box.z0) / cell_) + 1);
+  // Very elongated surfaces stay bounded in memory: cap the cell count.
+  while (static_cast<long>(grid_nr_) * grid_nz_ > 4'000'000) {
+    cell_ *= 2; grid_nr_ = grid_nr_ / 2 + 1; grid_nz_ = grid_nz_ / 2 + 1;
+  }
+  cell_start_.assign(static_cast<std::size_t>(grid_nr_) * grid_nz_ + 1, 0);
+  auto cell_range = [&](std::size_t s, int& i0, int& i1, int& j0, int& j1) {
+    const int a = segs[s][0], b = segs[s][1];
+    const double pad = segment_depth_[s];
+    i0 = std::clamp(static_cast<int>((std::min(nodes.r[a], nodes.r[b]) - pad - grid_r0_) / cell_), 0, grid_nr_ - 1);
+    i1 = std::clamp(static_cast<int>((std::max(nodes.r[a], nodes.r[b]) + pad - grid_r0_) / cell_), 0, grid_nr_ - 1);
+    j0 = std::clamp(static_cast<int>((std::min(nodes.z[a], nodes.z[b]) - pad - grid_z0_) / cell_), 0, grid_nz_ - 1);
+    j1 = std::clamp(static_cast<int>((std::max(nodes.z[a], nodes.z[b]) + pad - grid_z0_) / cell_), 0, grid_nz_ - 1);
+  };
+  for (std::size_t s = 0; s < segs.size(); ++s) {
+    int i0, i1, j0, j1;
+    cell_range(s, i0, i1, j0, j1);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) cell_start_[static_cast<std::size_t>(j) * grid_nr_ + i + 1]++;
+  }
+  for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+  cell_items_.resize(cell_start_.back());
+  std::vector<int>& fill = scratch_fill_;
+  fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t s = 0; s < segs.size(); ++s) {
+    int i0, i1, j0, j1;
+    cell_range(s, i0, i1, j0, j1);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) cell_items_[fill[static_cast<std::size_t>(j) * grid_nr_ + i]++] = static_cast<int>(s);
+  }
+}
+
+int PenaltyContact::contact_pair(NodeStore& nodes, int slave_part, int master_part, double dt) {
+  const auto& segs = surfaces_[master_part].segments;
+  int active = 0;
+  for (int n : surfaces_[slave_part].nodes) {
+    const double xr = nodes.r[n], xz = nodes.z[n];
+    const int i = static_cast<int>((xr - grid_r0_) / cell_);
+    const int j = static_cast<int>((xz - grid_z0_) / cell_);
+    if (i < 0 || j < 0 || i >= grid_nr_ || j >= grid_nz_) continue;
+    const std::size_t c = static_cast<std::size_t>(j) * grid_nr_ + i;
+    // Candidate faces are those the node projects onto (within a small end tolerance, so corner
+    // nodes belong to both faces of a corner); of the faces it lies behind within their accepted
+    // depth, the shallowest penetration is the contact. A face the node only touches at an end
+    // point from outside (e.g. a side face at a corner) is never chosen.
+    int best = -1;
+    double best_xi = 0, best_gap = -std::numeric_limits<double>::max(), best_nr = 0, best_nz = 0;
+    for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+      const int s = cell_items_[k];
+      const int a = segs[s][0], b = segs[s][1];
+      const double tr = nodes.r[b] - nodes.r[a], tz = nodes.z[b] - nodes.z[a];
+      const double len2 = tr * tr + tz * tz;
+      const double dr = xr - nodes.r[a], dz = xz - nodes.z[a];
+      const double xi = (dr * tr + dz * tz) / len2;
+      if (xi < -kEndTolerance || xi > 1.0 + kEndTolerance) continue;
+      const double len = std::sqrt(len2);
+      const double nr = tz / len, nz = -tr / len;  // outward normal: right of a -> b
+      const double gap = dr * nr + dz * nz;
+      if (gap >= 0.0 || -gap > segment_depth_[s] || gap <= best_gap) continue;
+      best = s;
+      best_xi = std::clamp(xi, 0.0, 1.0);
+      best_gap = gap;
+      best_nr = nr;
+      best_nz = nz;
+    }
+    if (best < 0) continue;
+    const int a = segs[best][0], b = segs[best][1];
+    const double m_master = (1.0 - best_xi) * nodes.mass[a] + best_xi * nodes.mass[b];
+    const double m_slave = nodes.mass[n];
+    const double m_reduced = m_slave * m_master / (m_slave + m_master);
+    const double force = penalty_scale_ * m_reduced / (dt * dt) * (-best_gap);
+    const double f_r = force * best_nr, f_z = force * best_nz;
+    nodes.fr[n] += f_r; nodes.fz[n] += f_z;
+    nodes.fr_contact[n] += f_r; nodes.fz_contact[n] += f_z;
+    const double wa = 1.0 - best_xi, wb = best_xi;
+    nodes.fr[a] -= wa * f_r; nodes.fz[a] -= wa * f_z;
+    nodes.fr[b] -= wb * f_r; nodes.fz[b] -= wb * f_z;
+    nodes.fr_contact[a] -= wa * f_r; nodes.fz_contact[a] -= wa * f_z;
+    nodes.fr_contact[b] -= wb * f_r; nodes.fz_contact[b] -= wb * f_z;
+    ++active;
+  }
+  return active;
+}
+
+int PenaltyContact::apply(NodeStore& nodes, double dt) {
+  for (const auto& s : surfaces_)
+    for (int n : s.nodes) { nodes.fr_contact[n] = 0; nodes.fz_contact[n] = 0; }
+  const int parts = static_cast<int>(surfaces_.size());
+  std::vector<Box>& boxes = scratch_boxes_;
+  boxes.resize(parts);
+  for (int p = 0; p < parts; ++p) boxes[p] = bounding_box(nodes, p, 0.0);
+  int active = 0;
+  for (int master = 0; master < parts; ++master) {
+    if (surfaces_[master].segments.empty()) continue;
+    bool built = false;
+    for (int slave = 0; slave < parts; ++slave) {
+      if (slave == master || surfaces_[slave].nodes.empty()) continue;
+      const Box& a = boxes[master];
+      const Box& b = boxes[slave];
+      if (a.r1 < b.r0 || b.r1 < a.r0 || a.z1 < b.z0 || b.z1 < a.z0) continue;  // cannot touch
+      if (!built) { build_grid(nodes, master); built = true; }
+      active += contact_pair(nodes, slave, master, dt);
+    }
+  }
+  return active;
+}
+
+double PenaltyContact::time_step_limit(const NodeStore& nodes, double fraction) const {
+  const int parts = static_cast<int>(surfaces_.size());
+  if (parts < 2) return std::numeric_limits<double>::max();
+  std::vector<double> speed(parts, 0.0), shortest(parts, std::numeric_limits<double>::max());
+  for (int p = 0; p < parts; ++p) {
+    for (int n : surfaces_[p].nodes) speed[p] = std::max(speed[p], std::hypot(nodes.vr[n], nodes.vz[n]));
+    for (const auto& s : surfaces_[p].segments)
+      shortest[p] = std::min(shortest[p], std::hypot(nodes.r[s[1]] - nodes.r[s[0]], nodes.z[s[1]] - nodes.z[s[0]]));
+  }
+  double limit = std::numeric_limits<double>::max();
+  for (int a = 0; a < parts; ++a)
+    for (int b = a + 1; b < parts; ++b) {
+      const double closing = speed[a] + speed[b];
+      if (closing > 0) limit = std::min(limit, fraction * std::min(shortest[a], shortest[b]) / closing);
+    }
+  return limit;
+}
+
+}  // namespace hvi

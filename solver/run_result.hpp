@@ -1,0 +1,56 @@
+#pragma once
+// What one run returns (SPEC §8 `hvi run --json`), and its time history.
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hvi {
+
+// Energy ledger (J per radian of the axisymmetric model; multiply by 2 pi for the full body).
+struct EnergyLedger {
+  double kinetic = 0;
+  double internal = 0;    // EOS + deviatoric (elastic and plastic) + bulk-viscosity work
+  double hourglass = 0;   // work dissipated by hourglass control
+  double contact = 0;     // work absorbed by contact forces (penalty springs)
+  double total() const { return kinetic + internal + hourglass + contact; }
+};
+
+struct HistorySample {
+  double time = 0;
+  double dt = 0;
+  EnergyLedger energy;
+  double momentum_z = 0;  // axial momentum, true ring masses (kg m/s per radian)
+};
+
+struct Measurements {
+  std::optional<double> residual_velocity_pct;  // projectile centre-of-mass axial velocity, % of impact
+  std::optional<double> hole_diameter_mm;
+  std::optional<double> cloud_diameter_mm;
+  std::optional<double> converted_pct;
+  std::optional<double> converted_by_temperature_pct;
+};
+
+struct RunResult {
+  std::string status = "ok";  // "ok" or "error"
+  std::string error;          // reason, when status is "error"
+  std::string stop_reason;    // "end_time", or why it stopped early
+  long steps = 0;
+  double time = 0;            // simulated time reached, s (from the start of the run)
+  double final_dt = 0;
+  double min_dt = 0;
+  int elements = 0;
+  int nodes = 0;
+  int particles = 0;
+  EnergyLedger initial_energy, final_energy;
+  double energy_error = 0;     // |E_total - E_total(0)| / E_total(0)
+  double momentum_error = 0;   // |P_z - P_z(0)| / |P_z(0)| (external reactions excluded: see solver)
+  double hourglass_fraction = 0;  // hourglass work / internal energy at the end
+  double wall_s = 0;
+  double us_per_element_cycle = 0;
+  Measurements measurements;
+  std::vector<std::string> warnings;
+  std::string hdf5_path;
+  std::vector<HistorySample> history;
+};
+
+}  // namespace hvi

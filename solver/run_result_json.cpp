@@ -1,0 +1,56 @@
+#include "run_result_json.hpp"
+
+#include <cmath>
+#include <optional>
+
+namespace hvi {
+namespace {
+
+using nlohmann::json;
+
+json finite_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+// A measurement the run did not make (or could not: non-finite) is null, never 0.
+json measured(const std::optional<double>& x) { return x ? finite_or_null(*x) : json(nullptr); }
+
+json ledger(const EnergyLedger& e) {
+  return {{"kinetic_j", finite_or_null(e.kinetic)},
+          {"internal_j", finite_or_null(e.internal)},
+          {"hourglass_j", finite_or_null(e.hourglass)},
+          {"contact_j", finite_or_null(e.contact)},
+          {"total_j", finite_or_null(e.total())}};
+}
+
+}  // namespace
+
+json to_json(const RunResult& result) {
+  json j;
+  j["status"] = result.status;
+  if (result.status != "ok") j["error"] = result.error;
+  const Measurements& m = result.measurements;
+  j["measurements"] = {{"residual_velocity_pct", measured(m.residual_velocity_pct)},
+                       {"hole_diameter_mm", measured(m.hole_diameter_mm)},
+                       {"cloud_diameter_mm", measured(m.cloud_diameter_mm)},
+                       {"converted_pct", measured(m.converted_pct)},
+                       {"converted_by_temperature_pct", measured(m.converted_by_temperature_pct)}};
+  j["energy_error"] = finite_or_null(result.energy_error);
+  j["stop_reason"] = result.stop_reason;
+  j["steps"] = result.steps;
+  j["elements"] = result.elements;
+  j["particles"] = result.particles;
+  j["wall_s"] = finite_or_null(result.wall_s);
+
+  j["nodes"] = result.nodes;
+  j["time_us"] = finite_or_null(result.time * 1e6);
+  j["final_dt_ns"] = finite_or_null(result.final_dt * 1e9);
+  j["min_dt_ns"] = finite_or_null(result.min_dt * 1e9);
+  j["momentum_error"] = finite_or_null(result.momentum_error);
+  j["hourglass_fraction"] = finite_or_null(result.hourglass_fraction);
+  j["us_per_element_cycle"] = finite_or_null(result.us_per_element_cycle);
+  j["energy"] = {{"initial", ledger(result.initial_energy)}, {"final", ledger(result.final_energy)}};
+  j["warnings"] = result.warnings;
+  j["hdf5"] = result.hdf5_path.empty() ? json(nullptr) : json(result.hdf5_path);
+  return j;
+}
+
+}  // namespace hvi

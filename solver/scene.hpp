@@ -1,0 +1,81 @@
+#pragma once
+// A scene: what one run simulates (SPEC §3, §8). Built from JSON by load_scene (scene_io.hpp);
+// the solver only ever sees this struct. Lengths in metres, velocities in m/s, times in seconds.
+#include <string>
+#include <vector>
+
+#include "material.hpp"
+
+namespace hvi {
+
+enum class EosKind { linear, mie_gruneisen };
+enum class StrengthKind { mjc, elastic };
+enum class Shape { sphere, plate, block };
+
+// One solid part. Axisymmetric r–z description: r >= 0 is the radius, z the axis; impacts travel in -z.
+struct PartSpec {
+  std::string name;           // "projectile", "target", or a block's own name
+  std::string material_name;  // file stem under configs/materials
+  Material material;
+  EosKind eos = EosKind::mie_gruneisen;
+  StrengthKind strength = StrengthKind::mjc;
+  Shape shape = Shape::block;
+
+  // sphere: centre on the axis at z = center_z
+  double diameter = 0;
+  double center_z = 0;
+  // plate: r in [0, radius], z in [front_z - thickness, front_z]
+  double thickness = 0;
+  double radius = 0;
+  double front_z = 0;
+  // block: r in [r_min, r_max], z in [z_min, z_max], cells_r x cells_z uniform quads
+  double r_min = 0, r_max = 0, z_min = 0, z_max = 0;
+  int cells_r = 0, cells_z = 0;
+
+  double velocity_r = 0, velocity_z = 0;  // initial velocity
+  bool confine_radial = false;            // v_r = 0 on every node (laterally confined: 1D strain)
+  bool fix_outer_edge = false;            // plate: nodes of the front-facing outer edge fixed in z (SPEC §1)
+};
+
+struct MeshSpec {
+  double size = 0.25e-3;       // element edge length in the fine region
+  double fine_radius = 0;      // plate: radius of the uniform fine zone (0: 1.5 x projectile diameter)
+  double growth = 1.08;        // plate: ratio of successive radial element widths beyond the fine zone
+  double max_size = 2e-3;      // plate: coarsest radial element width
+};
+
+struct SolverSpec {
+  double cfl_safety = 0.67;           // f in dt = f * min dt_e (SPEC §1, f <= 0.9)
+  double bulk_viscosity_quadratic = 1.5;
+  double bulk_viscosity_linear = 0.06;
+  double hourglass_coefficient = 0.1;  // Flanagan–Belytschko viscous kappa
+  double contact_penalty = 0.1;        // s in k = s m* / dt^2 (LS-DYNA SOFT=1 uses 0.1 too)
+  double contact_closing_fraction = 0.4;  // no node closes more than this fraction of an element per step
+  double energy_error_limit = 0.05;    // a run whose energy error exceeds this stops with status error
+  double dt_collapse_ratio = 1e-3;     // dt below this fraction of the first step: status error
+  long max_steps = 50000000;
+};
+
+struct TimeSpec {
+  bool relative_to_impact = true;  // times count from first projectile–target contact (SPEC §3 tau)
+  double end = 20e-6;
+  std::vector<double> snapshots;   // field output times, same reference as end
+  double history_interval = 0.05e-6;
+};
+
+struct OutputSpec {
+  bool hdf5 = true;
+};
+
+struct Scene {
+  std::string name;
+  std::string source_path;  // file it came from, for messages
+  std::vector<PartSpec> parts;
+  double projectile_gap = 0.05e-3;  // initial distance between projectile and target front face
+  MeshSpec mesh;
+  SolverSpec solver;
+  TimeSpec time;
+  OutputSpec output;
+};
+
+}  // namespace hvi

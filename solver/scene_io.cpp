@@ -1,0 +1,298 @@
+#include "scene_io.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "material_io.hpp"
+
+namespace hvi {
+namespace {
+
+using nlohmann::json;
+
+constexpr double mm = 1e-3;
+constexpr double us = 1e-6;
+constexpr double km_s = 1e3;
+
+// ---- --set overrides ------------------------------------------------------------------------
+
+struct PathStep {
+  std::string key;         // object key; for "[i]" steps the digits
+  bool bracketed = false;  // written as "[i]": always an array index
+};
+
+bool all_digits(const std::string& s) {
+  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+}
+
+std::vector<PathStep> parse_override_path(const std::string& path) {
+  const auto bad = [&](const std::string& why) {
+    return ConfigError("--set", "bad key path \"" + path + "\": " + why);
+  };
+  std::vector<PathStep> steps;
+  std::size_t i = 0;
+  while (i < path.size()) {
+    const std::size_t end = path.find_first_of(".[", i);
+    const std::string key = path.substr(i, end == std::string::npos ? std::string::npos : end - i);
+    if (key.empty()) throw bad("empty key");
+    steps.push_back({key, false});
+    i = end == std::string::npos ? path.size() : end;
+    while (i < path.size() && path[i] == '[') {
+      const std::size_t close = path.find(']', i);
+      if (close == std::string::npos) throw bad("missing ']'");
+      const std::string index = path.substr(i + 1, close - i - 1);
+      if (!all_digits(index) || index.size() > 9)
+        throw bad("array index must be a small non-negative integer");
+      steps.push_back({index, true});
+      i = close + 1;
+    }
+    if (i < path.size()) {
+      if (path[i] != '.') throw bad("expected '.' or '[' after ']'");
+      if (++i == path.size()) throw bad("empty key");
+    }
+  }
+  if (steps.empty()) throw bad("empty key");
+  return steps;
+}
+
+// The value of "--set key=value": JSON when it parses (numbers, booleans, arrays, objects, quoted
+// strings), else the raw text as a string (SPEC §8). A number too large for a double ("1e999")
+// fails to parse as JSON; it is refused here instead of quietly becoming a string.
+json parse_override_value(const std::string& text, const std::string& field) {
+  json value = json::parse(text, nullptr, false);
+  if (!value.is_discarded()) return value;
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (!text.empty() && end == text.c_str() + text.size() && !std::isfinite(x))
+    throw ConfigError(field, "must be a finite number (got " + text + ")");
+  return json(text);
+}
+
+std::string where(const std::string& path) { return path.empty() ? "(top level)" : path; }
+
+// ---- scene validation -----------------------------------------------------------------------
+
+void require_plain_name(const std::string& name, const std::string& field, const std::string& what) {
+  if (!is_plain_name(name))
+    throw ConfigError(field, what + " must be 1-100 letters, digits, '.', '_', '-' (got \"" + name + "\")");
+}
+
+// Material, equation of state and strength model: common to every kind of part.
+void read_part_physics(ObjectReader& r, PartSpec& part) {
+  const json& material = r.require("material");
+  part.material = material_from_spec(material, r.field("material"));
+  part.material_name = material.is_string() ? material.get<std::string>() : part.material.name;
+  part.eos = r.choice("eos", "mie_gruneisen", {"mie_gruneisen", "linear"}) == "linear"
+                 ? EosKind::linear
+                 : EosKind::mie_gruneisen;
+  part.strength = r.choice("strength", "mjc", {"mjc", "elastic"}) == "elastic" ? StrengthKind::elastic
+                                                                               : StrengthKind::mjc;
+}
+
+// The sphere starts `gap` above the plate's front face (z = 0) and flies in -z (SPEC §3).
+PartSpec read_projectile(ObjectReader r, double& gap) {
+  PartSpec p;
+  p.name = "projectile";
+  p.shape = Shape::sphere;
+  read_part_physics(r, p);
+  p.diameter = r.number("diameter_mm", gt_le(0, 100)) * mm;
+  p.velocity_z = -r.number("velocity_km_s", gt_le(0, 30)) * km_s;
+  gap = r.number("gap_mm", gap / mm, gt_le(0, 100)) * mm;
+  p.center_z = gap + 0.5 * p.diameter;
+  r.finish();
+  return p;
+}
+
+PartSpec read_target(ObjectReader r) {
+  PartSpec p;
+  p.name = "target";
+  p.shape = Shape::plate;
+  read_part_physics(r, p);
+  p.thickness = r.number("thickness_mm", gt_le(0, 500)) * mm;
+  p.radius = r.number("radius_mm", gt_le(0, 2000)) * mm;
+  p.front_z = 0;
+  p.fix_outer_edge = r.boolean("fix_outer_edge", true);  // SPEC §1 boundary condition
+  r.finish();
+  return p;
+}
+
+// A uniform r-z block, for verification scenes (wave speed, Hugoniot, ...).
+PartSpec read_block(ObjectReader r) {
+  PartSpec p;
+  p.shape = Shape::block;
+  p.name = r.string("name");
+  require_plain_name(p.name, r.field("name"), "a block name");
+  if (p.name == "projectile" || p.name == "target")
+    throw ConfigError(r.field("name"), "\"" + p.name + "\" is reserved for the scene's own " + p.name);
+  read_part_physics(r, p);
+
+  const std::vector<double> rr = r.numbers("r_mm", 2, ge_le(0, 2000));
+  if (!(rr[0] < rr[1])) throw ConfigError(r.field("r_mm"), "must be [r_min, r_max] with r_min < r_max");
+  const std::vector<double> zz = r.numbers("z_mm", 2, ge_le(-2000, 2000));
+  if (!(zz[0] < zz[1])) throw ConfigError(r.field("z_mm"), "must be [z_min, z_max] with z_min < z_max");
+  p.r_min = rr[0] * mm, p.r_max = rr[1] * mm, p.z_min = zz[0] * mm, p.z_max = zz[1] * mm;
+
+  const std::vector<long> cells = r.integers("cells", 2, 1, 100000);
+  if (cells[0] * cells[1] > 50'000'000) throw ConfigError(r.field("cells"), "must give at most 5e7 cells");
+  p.cells_r = static_cast<int>(cells[0]), p.cells_z = static_cast<int>(cells[1]);
+
+  const std::vector<double> v = r.numbers("velocity_m_s", {0, 0}, 2, ge_le(-30000, 30000));
+  p.velocity_r = v[0], p.velocity_z = v[1];
+  p.confine_radial = r.boolean("confine_radial", false);
+  r.finish();
+  return p;
+}
+
+MeshSpec read_mesh(ObjectReader r) {
+  MeshSpec m;
+  m.size = r.number("size_mm", m.size / mm, gt_le(0, 50)) * mm;
+  m.fine_radius = r.number("fine_radius_mm", m.fine_radius / mm, ge_le(0, 2000)) * mm;
+  m.growth = r.number("growth", m.growth, ge_le(1, 2));
+  Range coarser = ge_le(m.size / mm, 100);
+  coarser.lo_label = "size_mm";
+  m.max_size = r.number("max_size_mm", std::max(m.max_size, m.size) / mm, coarser) * mm;
+  r.finish();
+  return m;
+}
+
+SolverSpec read_solver(ObjectReader r) {
+  SolverSpec s;
+  s.cfl_safety = r.number("cfl_safety", s.cfl_safety, gt_le(0, 0.9));  // SPEC §1: f <= 0.9
+  s.bulk_viscosity_quadratic = r.number("bulk_viscosity_quadratic", s.bulk_viscosity_quadratic, ge_le(0, 10));
+  s.bulk_viscosity_linear = r.number("bulk_viscosity_linear", s.bulk_viscosity_linear, ge_le(0, 10));
+  s.hourglass_coefficient = r.number("hourglass_coefficient", s.hourglass_coefficient, ge_le(0, 1));
+  s.contact_penalty = r.number("contact_penalty", s.contact_penalty, gt_le(0, 4));
+  s.contact_closing_fraction = r.number("contact_closing_fraction", s.contact_closing_fraction, gt_le(0, 1));
+  s.energy_error_limit = r.number("energy_error_limit", s.energy_error_limit, gt_le(0, 1));
+  s.dt_collapse_ratio = r.number("dt_collapse_ratio", s.dt_collapse_ratio, gt_lt(0, 1));
+  s.max_steps = r.integer("max_steps", s.max_steps, 1, 1'000'000'000'000L);
+  r.finish();
+  return s;
+}
+
+// `run_start_us` is when the run starts on the scene's clock: 0, or -gap/V before first contact.
+TimeSpec read_time(ObjectReader r, bool can_impact, double run_start_us) {
+  TimeSpec t;
+  const std::string relative_to =
+      r.choice("relative_to", can_impact ? "impact" : "start", {"impact", "start"});
+  if (relative_to == "impact" && !can_impact)
+    throw ConfigError(r.field("relative_to"),
+                      "\"impact\" needs both a projectile and a target (use \"start\")");
+  t.relative_to_impact = relative_to == "impact";
+  if (!t.relative_to_impact) run_start_us = 0;
+
+  const double end_us = r.number("end_us", t.end / us, gt_le(0, 1e5));
+  t.end = end_us * us;
+  Range within_run = ge_le(run_start_us, end_us);
+  within_run.lo_label = t.relative_to_impact ? "the run start, gap/V before impact" : "";
+  within_run.hi_label = "end_us";
+  const std::vector<double> snapshots = r.numbers("snapshots_us", {}, 0, within_run);
+  for (std::size_t i = 1; i < snapshots.size(); ++i)
+    if (!(snapshots[i] > snapshots[i - 1]))
+      throw ConfigError(element_path(r.field("snapshots_us"), i), "snapshot times must increase");
+  for (double s : snapshots) t.snapshots.push_back(s * us);
+  Range up_to_end = gt_le(0, end_us);
+  up_to_end.hi_label = "end_us";
+  t.history_interval = r.number("history_interval_us", t.history_interval / us, up_to_end) * us;
+  r.finish();
+  return t;
+}
+
+}  // namespace
+
+void apply_override(json& root, const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos)
+    throw ConfigError("--set", "expected key.path=value (got \"" + assignment + "\")");
+  const std::string path = assignment.substr(0, eq);
+  const std::vector<PathStep> steps = parse_override_path(path);
+
+  json* node = &root;
+  std::string at;  // the path walked so far, for messages
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const PathStep& step = steps[i];
+    const bool last = i + 1 == steps.size();
+    if (step.bracketed || (node->is_array() && all_digits(step.key) && step.key.size() <= 9)) {
+      if (!node->is_array())
+        throw ConfigError(where(at), "is not an array (cannot index [" + step.key + "])");
+      const std::size_t index = std::stoul(step.key);
+      if (index >= node->size())
+        throw ConfigError(element_path(at, index),
+                          "index out of range (the array has " + std::to_string(node->size()) + " elements)");
+      node = &(*node)[index];
+      at = element_path(at, index);
+      continue;
+    }
+    if (!node->is_object())
+      throw ConfigError(where(at), std::string("is a ") + node->type_name() +
+                                       ", not an object (cannot set \"" + step.key + "\")");
+    at = child_path(at, step.key);
+    if (!node->contains(step.key) && !last) {
+      // Creating the missing object lets "--set solver.cfl_safety=0.5" work on a file without a
+      // "solver" section; a misspelt key is then refused by validation as unknown.
+      if (steps[i + 1].bracketed) throw ConfigError(at, "no such array");
+      (*node)[step.key] = json::object();
+    }
+    node = &(*node)[step.key];
+  }
+  *node = parse_override_value(assignment.substr(eq + 1), at);
+}
+
+Scene scene_from_json(const json& root, const std::string& default_name) {
+  ObjectReader r(root, "");
+  Scene scene;
+  scene.name = r.string("name", default_name);
+  require_plain_name(scene.name, "name", "a scene name (it names the output directory)");
+  r.string("description", "");  // for people; the solver ignores it
+
+  const std::string formulation = r.choice("formulation", "axisymmetric", {"axisymmetric", "3d"});
+  if (formulation == "3d")
+    throw ConfigError("formulation", "\"3d\" is not yet supported (use \"axisymmetric\")");
+
+  const bool has_projectile = r.has("projectile"), has_target = r.has("target");
+  if (has_projectile) scene.parts.push_back(read_projectile(r.object("projectile"), scene.projectile_gap));
+  if (has_target) scene.parts.push_back(read_target(r.object("target")));
+  if (const json* blocks = r.find("blocks")) {
+    if (!blocks->is_array())
+      throw ConfigError("blocks", "must be an array of block objects (got " + brief(*blocks) + ")");
+    for (std::size_t i = 0; i < blocks->size(); ++i) {
+      PartSpec block = read_block(ObjectReader((*blocks)[i], element_path("blocks", i)));
+      for (const PartSpec& other : scene.parts)
+        if (other.name == block.name)
+          throw ConfigError(element_path("blocks", i) + ".name", "\"" + block.name + "\" is used twice");
+      scene.parts.push_back(std::move(block));
+    }
+  }
+  if (scene.parts.empty())
+    throw ConfigError("(top level)", "a scene needs at least one part: projectile, target or blocks");
+
+  scene.mesh = read_mesh(r.section("mesh"));
+  scene.solver = read_solver(r.section("solver"));
+  const bool can_impact = has_projectile && has_target;
+  const double run_start_us =
+      can_impact ? -scene.projectile_gap / std::abs(scene.parts.front().velocity_z) / us : 0.0;
+  scene.time = read_time(r.section("time"), can_impact, run_start_us);
+
+  ObjectReader output = r.section("output");
+  scene.output.hdf5 = output.boolean("hdf5", scene.output.hdf5);
+  output.finish();
+
+  r.finish();
+  return scene;
+}
+
+json resolved_scene_json(const std::string& path, const std::vector<std::string>& overrides) {
+  json root = load_json_file(path);
+  for (const std::string& assignment : overrides) apply_override(root, assignment);
+  return root;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  Scene scene =
+      scene_from_json(resolved_scene_json(path, overrides), std::filesystem::path(path).stem().string());
+  scene.source_path = path;
+  return scene;
+}
+
+}  // namespace hvi

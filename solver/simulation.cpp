@@ -1,0 +1,449 @@
+#include "simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "axisymmetric_quad.hpp"
+#include "field_writer.hpp"
+#include "measurements.hpp"
+#include "mesher.hpp"
+
+namespace hvi {
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+std::string format(const char* fmt, double a, double b = 0, double c = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, a, b, c);
+  return buf;
+}
+}  // namespace
+
+Simulation::Simulation(const Scene& scene, const RunOptions& options) : scene_(scene), options_(options) {
+  viscosity_.quadratic = scene.solver.bulk_viscosity_quadratic;
+  viscosity_.linear = scene.solver.bulk_viscosity_linear;
+  hourglass_kappa_ = scene.solver.hourglass_coefficient;
+  for (const auto& part : scene.parts) {
+    PartModel m;
+    m.eos = EosModel::from(part.material, part.eos);
+    m.strength = StrengthModel::from(part.material, part.strength);
+    m.density0 = part.material.density;
+    m.shear_modulus = part.material.shear_modulus();
+    models_.push_back(m);
+  }
+  initialise();
+}
+
+void Simulation::initialise() {
+  const Mesh mesh = build_mesh(scene_);
+  const int nn = mesh.num_nodes(), ne = mesh.num_elems();
+  nodes_.resize(nn);
+  elems_.resize(ne);
+  for (int n = 0; n < nn; ++n) {
+    nodes_.r[n] = mesh.r[n];
+    nodes_.z[n] = mesh.z[n];
+    nodes_.part[n] = mesh.node_part[n];
+    const PartSpec& part = scene_.parts[mesh.node_part[n]];
+    nodes_.vr[n] = part.velocity_r;
+    nodes_.vz[n] = part.velocity_z;
+  }
+  // Constraints: the symmetry axis, laterally confined parts, held plate edges (SPEC §1).
+  std::vector<double> part_r_max(scene_.parts.size(), 0.0);
+  for (int n = 0; n < nn; ++n) part_r_max[nodes_.part[n]] = std::max(part_r_max[nodes_.part[n]], nodes_.r[n]);
+  for (int n = 0; n < nn; ++n) {
+    const PartSpec& part = scene_.parts[nodes_.part[n]];
+    std::uint8_t c = kFreeNode;
+    if (nodes_.r[n] == 0.0 || part.confine_radial) c |= kFixRadial;
+    if (part.fix_outer_edge && part.shape == Shape::plate) {
+      const double tol = 1e-9 * std::max(part.radius, part.thickness);
+      if (nodes_.r[n] >= part_r_max[nodes_.part[n]] - tol && nodes_.z[n] >= part.front_z - tol) c |= kFixAxial;
+    }
+    nodes_.constraint[n] = c;
+    if (c & kFixRadial) nodes_.vr[n] = 0;
+    if (c & kFixAxial) nodes_.vz[n] = 0;
+  }
+  for (int e = 0; e < ne; ++e) {
+    elems_.nodes[e] = mesh.quads[e];
+    elems_.part[e] = mesh.elem_part[e];
+    const PartModel& m = models_[elems_.part[e]];
+    double r[4], z[4];
+    for (int i = 0; i < 4; ++i) { r[i] = nodes_.r[mesh.quads[e][i]]; z[i] = nodes_.z[mesh.quads[e][i]]; }
+    const QuadGeometry g = quad_geometry(r, z);
+    if (!(g.area > 0.0)) throw std::runtime_error("mesher produced an element with non-positive area");
+    elems_.volume0[e] = elems_.volume[e] = g.volume;
+    elems_.mass[e] = m.density0 * g.volume;
+    elems_.temperature[e] = scene_.parts[elems_.part[e]].material.room_temperature;
+    // Lumped mass consistent with the one-point force integration: each node carries a quarter
+    // of the element's ring mass, so a uniform stress gives a uniform acceleration. (The row-sum
+    // of the consistent mass, rho Int N_I r dA, does not match one-point forces near the axis:
+    // a uniaxial-strain column then grows spurious shear and hourglass motion.)
+    for (int i = 0; i < 4; ++i) nodes_.mass[mesh.quads[e][i]] += 0.25 * elems_.mass[e];
+    const double k0 = eos_bulk_stiffness(m.eos, 0.0, 0.0, 0.0);
+    elems_.sound_speed[e] = std::sqrt((k0 + 4.0 / 3.0 * m.shear_modulus) / m.density0);
+  }
+  contact_ = std::make_unique<PenaltyContact>(nodes_, elems_, static_cast<int>(scene_.parts.size()),
+                                              scene_.solver.contact_penalty);
+  result_.elements = ne;
+  result_.nodes = nn;
+}
+
+// --- Phase 1: element forces at x^n (internal stress divergence with hoop terms, hourglass) ---
+void Simulation::calc_forces_for_elems() {
+  const int ne = elems_.size();
+  double* fr = nodes_.fr.data();
+  double* fz = nodes_.fz.data();
+  double* fhr = nodes_.fr_hourglass.data();
+  double* fhz = nodes_.fz_hourglass.data();
+  const double* xr = nodes_.r.data();
+  const double* xz = nodes_.z.data();
+  const double* vr = nodes_.vr.data();
+  const double* vz = nodes_.vz.data();
+  static const double h[4] = {1.0, -1.0, 1.0, -1.0};
+  for (int e = 0; e < ne; ++e) {
+    const auto& nd = elems_.nodes[e];
+    double r[4], z[4];
+    for (int i = 0; i < 4; ++i) { r[i] = xr[nd[i]]; z[i] = xz[nd[i]]; }
+    const QuadGeometry g = quad_geometry(r, z);
+    const double rbar = g.volume / g.area;
+    const double pq = elems_.pressure[e] + elems_.viscosity[e];
+    const double srr = elems_.s_rr[e] - pq, szz = elems_.s_zz[e] - pq, stt = elems_.s_tt[e] - pq;
+    const double srz = elems_.s_rz[e];
+    // Flanagan–Belytschko viscous hourglass control, scaled by the ring radius like every force here.
+    const double hr = r[0] - r[1] + r[2] - r[3], hz = z[0] - z[1] + z[2] - z[3];
+    double G[4], qr = 0, qz = 0;
+    for (int i = 0; i < 4; ++i) {
+      G[i] = h[i] - (hr * g.br[i] + hz * g.bz[i]) / g.area;
+      qr += G[i] * vr[nd[i]];
+      qz += G[i] * vz[nd[i]];
+    }
+    const double rho = elems_.mass[e] / elems_.volume[e];
+    const double chg = 0.25 * hourglass_kappa_ * rho * elems_.sound_speed[e] * std::sqrt(g.area) * rbar;
+    for (int i = 0; i < 4; ++i) {
+      // f_I = -Int B_I^T sigma r dA at one point: r-bar (b . sigma) plus the hoop term sigma_tt A/4.
+      const double f_r = -rbar * (srr * g.br[i] + srz * g.bz[i]) - 0.25 * stt * g.area;
+      const double f_z = -rbar * (srz * g.br[i] + szz * g.bz[i]);
+      const double h_r = -chg * G[i] * qr, h_z = -chg * G[i] * qz;
+      fr[nd[i]] += f_r + h_r;
+      fz[nd[i]] += f_z + h_z;
+      fhr[nd[i]] += h_r;
+      fhz[nd[i]] += h_z;
+    }
+  }
+}
+
+void Simulation::calc_contact_forces(double dt) { contact_->apply(nodes_, dt); }
+
+// --- Phase 2: accelerations, constraints, velocities to n+1/2, positions to n+1, ledger ---
+void Simulation::advance_nodes(double dt) {
+  const int nn = nodes_.size();
+  double ke = 0, pz = 0, whg = 0, wc = 0;
+  for (int n = 0; n < nn; ++n) {
+    const double inv_m = 1.0 / nodes_.mass[n];
+    double vr = nodes_.vr[n] + dt * nodes_.fr[n] * inv_m;
+    double vz = nodes_.vz[n] + dt * nodes_.fz[n] * inv_m;
+    const std::uint8_t c = nodes_.constraint[n];
+    if (c & kFixRadial) vr = 0.0;
+    if (c & kFixAxial) vz = 0.0;
+    // Work of a force over the step is taken with the mean of the two half-step velocities: exactly
+    // the kinetic-energy change leapfrog gives it (with v^{n+1/2} alone, a stiff penalty force
+    // would show a first-order ledger error of F^2 dt^2 / 2m per step).
+    const double vr_mean = 0.5 * (vr + nodes_.vr[n]), vz_mean = 0.5 * (vz + nodes_.vz[n]);
+    nodes_.vr[n] = vr;
+    nodes_.vz[n] = vz;
+    nodes_.r[n] += dt * vr;
+    nodes_.z[n] += dt * vz;
+    ke += nodes_.mass[n] * (vr * vr + vz * vz);
+    pz += nodes_.mass[n] * vz;
+    whg -= nodes_.fr_hourglass[n] * vr_mean + nodes_.fz_hourglass[n] * vz_mean;
+    wc -= nodes_.fr_contact[n] * vr_mean + nodes_.fz_contact[n] * vz_mean;
+    nodes_.fr[n] = nodes_.fz[n] = 0.0;
+    nodes_.fr_hourglass[n] = nodes_.fz_hourglass[n] = 0.0;
+  }
+  kinetic_ = 0.5 * ke;
+  momentum_z_ = pz;
+  hourglass_work_ += whg * dt;
+  contact_work_ += wc * dt;
+}
+
+// --- Phase 3: element rates on the half-step geometry, stress, EOS, energy, stable step ---
+double Simulation::update_elems(double dt) {
+  const int ne = elems_.size();
+  const double* xr = nodes_.r.data();
+  const double* xz = nodes_.z.data();
+  const double* vr = nodes_.vr.data();
+  const double* vz = nodes_.vz.data();
+  double dt_min = std::numeric_limits<double>::max();
+  double internal = 0;
+  for (int e = 0; e < ne; ++e) {
+    const auto& nd = elems_.nodes[e];
+    const PartModel& model = models_[elems_.part[e]];
+    double r[4], z[4], rh[4], zh[4], ur[4], uz[4];
+    for (int i = 0; i < 4; ++i) {
+      r[i] = xr[nd[i]]; z[i] = xz[nd[i]]; ur[i] = vr[nd[i]]; uz[i] = vz[nd[i]];
+      rh[i] = r[i] - 0.5 * dt * ur[i];
+      zh[i] = z[i] - 0.5 * dt * uz[i];
+    }
+    const QuadGeometry gh = quad_geometry(rh, zh);
+    const QuadGeometry gn = quad_geometry(r, z);
+    if (!(gn.area > 0.0 && gn.volume > 0.0)) {
+      failure_ = "element " + std::to_string(e) + " of part '" + scene_.parts[elems_.part[e]].name +
+                 "' inverted" + format(" at r = %.3f mm, z = %.3f mm", 250.0 * (r[0] + r[1] + r[2] + r[3]),
+                                       250.0 * (z[0] + z[1] + z[2] + z[3]));
+      return -1.0;
+    }
+    // Rate of deformation D and in-plane spin on the half-step geometry.
+    double brvr = 0, bzvz = 0, bzvr = 0, brvz = 0, sum_vr = 0;
+    for (int i = 0; i < 4; ++i) {
+      brvr += gh.br[i] * ur[i];
+      bzvz += gh.bz[i] * uz[i];
+      bzvr += gh.bz[i] * ur[i];
+      brvz += gh.br[i] * uz[i];
+      sum_vr += ur[i];
+    }
+    const double inv_a = 1.0 / gh.area;
+    const double d_rr = brvr * inv_a, d_zz = bzvz * inv_a;
+    const double d_rz = 0.5 * (bzvr + brvz) * inv_a;
+    const double d_tt = 0.25 * sum_vr * gh.area / gh.volume;  // v_r / r at the centroid
+    const double spin = 0.5 * (brvz - bzvr) * inv_a;
+    const double trace = d_rr + d_zz + d_tt;
+
+    const double v_old = elems_.volume[e], v_new = gn.volume, v0 = elems_.volume0[e];
+    const double dv = v_new - v_old;
+    const double rho = elems_.mass[e] / v_new;
+    const double mu = v0 / v_new - 1.0;
+    if (mu > model.eos.max_compression()) {
+      failure_ = "element " + std::to_string(e) + " compressed beyond the equation of state's range" +
+                 format(" (mu = %.3f)", mu);
+      return -1.0;
+    }
+    const double length = quad_length(r, z, gn.area);
+    const double q = bulk_viscosity(viscosity_, rho, std::sqrt(gn.area), elems_.sound_speed[e], trace);
+
+    DeviatoricState st{elems_.s_rr[e], elems_.s_zz[e], elems_.s_tt[e], elems_.s_rz[e], elems_.plastic_strain[e],
+                       elems_.temperature[e]};
+    const double s_rr0 = st.s_rr, s_zz0 = st.s_zz, s_tt0 = st.s_tt, s_rz0 = st.s_rz;
+    update_deviatoric_stress(model.strength, st, d_rr, d_zz, d_tt, d_rz, spin, dt, rho);
+    // Deviatoric work with the mid-step stress (elastic and plastic), on the half-step volume.
+    const double dev_power = 0.5 * ((s_rr0 + st.s_rr) * d_rr + (s_zz0 + st.s_zz) * d_zz + (s_tt0 + st.s_tt) * d_tt +
+                                    2.0 * (s_rz0 + st.s_rz) * d_rz);
+    const double e_star = elems_.energy[e] + gh.volume * dev_power * dt - 0.5 * elems_.pressure[e] * dv - q * dv;
+    const PressureUpdate pu = update_pressure(model.eos, mu, e_star, dv, v0);
+    if (!std::isfinite(pu.pressure) || !std::isfinite(st.s_rr) || !std::isfinite(st.s_rz)) {
+      failure_ = "non-finite stress in element " + std::to_string(e);
+      return -1.0;
+    }
+    elems_.s_rr[e] = st.s_rr; elems_.s_zz[e] = st.s_zz; elems_.s_tt[e] = st.s_tt; elems_.s_rz[e] = st.s_rz;
+    elems_.plastic_strain[e] = st.plastic_strain;
+    elems_.temperature[e] = st.temperature;
+    elems_.pressure[e] = pu.pressure;
+    elems_.energy[e] = pu.energy;
+    elems_.viscosity[e] = q;
+    elems_.volume[e] = v_new;
+    internal += pu.energy;
+
+    const double k = eos_bulk_stiffness(model.eos, mu, pu.energy / v0, pu.pressure);
+    const double c = std::sqrt(k / model.density0 + 4.0 / 3.0 * model.shear_modulus / rho);
+    elems_.sound_speed[e] = c;
+    dt_min = std::min(dt_min, element_time_step(viscosity_, length, c, trace));
+  }
+  // Kinetic energy is known at n+1/2, internal energy at n+1: the ledger pairs it with the
+  // mean of the internal energies at n and n+1 (otherwise a phase error of dt/2 times the power).
+  internal_ = 0.5 * (internal_end_of_step_ + internal);
+  internal_end_of_step_ = internal;
+  return dt_min;
+}
+
+double Simulation::initial_time_step() {
+  double dt_min = std::numeric_limits<double>::max();
+  for (int e = 0; e < elems_.size(); ++e) {
+    double r[4], z[4];
+    for (int i = 0; i < 4; ++i) { r[i] = nodes_.r[elems_.nodes[e][i]]; z[i] = nodes_.z[elems_.nodes[e][i]]; }
+    const QuadGeometry g = quad_geometry(r, z);
+    dt_min = std::min(dt_min, element_time_step(viscosity_, quad_length(r, z, g.area), elems_.sound_speed[e], 0.0));
+  }
+  return dt_min;
+}
+
+EnergyLedger Simulation::ledger() const {
+  // Full-body joules: the loops sum per radian.
+  return {kTwoPi * kinetic_, kTwoPi * internal_, kTwoPi * hourglass_work_, kTwoPi * contact_work_};
+}
+
+void Simulation::record_history(double t, double dt) {
+  HistorySample s;
+  s.time = t;
+  s.dt = dt;
+  s.energy = ledger();
+  s.momentum_z = kTwoPi * momentum_z_;
+  result_.history.push_back(s);
+}
+
+void Simulation::write_snapshot(double t) {
+  if (!writer_) return;
+  const int ne = elems_.size();
+  std::vector<double> vm(ne), rho(ne), pressure(ne);
+  for (int e = 0; e < ne; ++e) {
+    vm[e] = von_mises(elems_.s_rr[e], elems_.s_zz[e], elems_.s_tt[e], elems_.s_rz[e]);
+    rho[e] = elems_.mass[e] / elems_.volume[e];
+  }
+  SnapshotView view;
+  view.time = t;
+  view.num_nodes = nodes_.size();
+  view.r = nodes_.r.data(); view.z = nodes_.z.data();
+  view.vr = nodes_.vr.data(); view.vz = nodes_.vz.data();
+  view.num_elems = ne;
+  view.connectivity = elems_.nodes.front().data();
+  view.element_fields = {{"pressure_pa", elems_.pressure.data()},
+                         {"von_mises_pa", vm.data()},
+                         {"plastic_strain", elems_.plastic_strain.data()},
+                         {"temperature_k", elems_.temperature.data()},
+                         {"density_kg_m3", rho.data()}};
+  writer_->write_snapshot(view);
+}
+
+void Simulation::begin() {
+  wall_start_ = Clock::now();
+  const SolverSpec& sp = scene_.solver;
+  // Time origin: SPEC §3 measures from first contact; the projectile starts `gap` above the target.
+  if (scene_.time.relative_to_impact) {
+    const PartSpec& projectile = scene_.parts.front();
+    t_impact_ = scene_.projectile_gap / std::hypot(projectile.velocity_r, projectile.velocity_z);
+  }
+  t_end_ = t_impact_ + scene_.time.end;
+  for (double s : scene_.time.snapshots) snapshot_times_.push_back(std::max(0.0, t_impact_ + s));
+  std::sort(snapshot_times_.begin(), snapshot_times_.end());
+
+  if (!options_.output_dir.empty()) {
+    std::filesystem::create_directories(options_.output_dir);
+    result_.hdf5_path = (std::filesystem::path(options_.output_dir) / "run.h5").string();
+    writer_ = std::make_unique<FieldWriter>(result_.hdf5_path, elems_.part.data(), elems_.size());
+  }
+  double ke = 0, pz = 0;
+  for (int n = 0; n < nodes_.size(); ++n) {
+    ke += nodes_.mass[n] * (nodes_.vr[n] * nodes_.vr[n] + nodes_.vz[n] * nodes_.vz[n]);
+    pz += nodes_.mass[n] * nodes_.vz[n];
+  }
+  kinetic_ = 0.5 * ke;
+  momentum_z_ = pz;
+  result_.initial_energy = ledger();
+  energy0_ = result_.initial_energy.total();
+  momentum0_ = kTwoPi * momentum_z_;
+
+  dt_ = std::min(sp.cfl_safety * initial_time_step(), contact_->time_step_limit(nodes_, sp.contact_closing_fraction));
+  dt_first_ = min_dt_ = dt_;
+  record_history(t_, dt_);
+  write_due_snapshots();
+  last_progress_ = loop_start_ = Clock::now();
+}
+
+void Simulation::write_due_snapshots() {
+  while (next_snapshot_ < snapshot_times_.size() && snapshot_times_[next_snapshot_] <= t_ * (1 + 1e-12)) {
+    write_snapshot(t_);
+    ++next_snapshot_;
+  }
+}
+
+void Simulation::fail(std::string reason) {
+  result_.status = "error";
+  result_.error = std::move(reason);
+}
+
+// One cycle (LULESH's LagrangeLeapFrog): forces, nodes, elements, then the next step's size and
+// the guards. Returns false when the run has ended (end time reached or an error).
+bool Simulation::step() {
+  const SolverSpec& sp = scene_.solver;
+  if (result_.status != "ok" || t_ >= t_end_ * (1.0 - 1e-12)) return false;
+  const double dt = std::min(dt_, t_end_ - t_);
+  calc_forces_for_elems();
+  calc_contact_forces(dt);
+  advance_nodes(dt);
+  t_ += dt;
+  ++steps_;
+  const double dt_elem = update_elems(dt);
+  if (dt_elem < 0.0) { fail(failure_); return false; }
+
+  // Time-step control: the stiffest element and the contact closing-speed limit (SPEC §1, §9).
+  const double dt_next = std::min(sp.cfl_safety * dt_elem, contact_->time_step_limit(nodes_, sp.contact_closing_fraction));
+  if (!(dt_next > 0.0) || !std::isfinite(dt_next)) { fail("time step is not finite"); return false; }
+  if (dt_next < sp.dt_collapse_ratio * dt_first_) {
+    fail(format("time step collapsed to %.3g s (%.3g of the first step)", dt_next, dt_next / dt_first_));
+    return false;
+  }
+  dt_ = dt_next;
+  min_dt_ = std::min(min_dt_, dt_);
+  // Energy monitoring: a run whose ledger stops balancing is stopped, never reported.
+  const double e_now = ledger().total();
+  const double err = std::abs(e_now - energy0_) / (energy0_ > 0 ? energy0_ : 1.0);
+  if (!std::isfinite(e_now)) { fail("non-finite energy"); return false; }
+  if (err > sp.energy_error_limit) {
+    fail(format("energy error %.3g exceeds its limit %.3g", err, sp.energy_error_limit));
+    return false;
+  }
+  if (t_ >= next_history_) { record_history(t_, dt_); next_history_ = t_ + scene_.time.history_interval; }
+  write_due_snapshots();
+  if (steps_ >= sp.max_steps) { fail("reached solver.max_steps"); return false; }
+  if (options_.progress && Clock::now() - last_progress_ > std::chrono::seconds(2)) {
+    options_.progress(t_ - t_impact_, t_end_ - t_impact_);
+    last_progress_ = Clock::now();
+  }
+  return true;
+}
+
+RunResult Simulation::finish() {
+  const double loop_s = std::chrono::duration<double>(Clock::now() - loop_start_).count();
+  result_.stop_reason = result_.status == "ok" ? "end_time" : "error";
+  record_history(t_, dt_);
+  result_.steps = steps_;
+  result_.time = t_;
+  result_.final_dt = dt_;
+  result_.min_dt = min_dt_;
+  result_.final_energy = ledger();
+  const double scale = energy0_ > 0 ? energy0_ : 1.0;
+  result_.energy_error = std::abs(result_.final_energy.total() - energy0_) / scale;
+  const double pz = kTwoPi * momentum_z_;
+  result_.momentum_error = momentum0_ != 0.0 ? std::abs(pz - momentum0_) / std::abs(momentum0_) : std::abs(pz);
+  result_.hourglass_fraction =
+      result_.final_energy.internal > 0 ? result_.final_energy.hourglass / result_.final_energy.internal : 0.0;
+  if (result_.hourglass_fraction > 0.05)
+    result_.warnings.push_back(format("hourglass energy is %.1f%% of internal energy", 100 * result_.hourglass_fraction));
+  result_.us_per_element_cycle = steps_ > 0 && elems_.size() > 0 ? 1e6 * loop_s / (double(steps_) * elems_.size()) : 0;
+  if (result_.status == "ok") result_.measurements = measure(*this);
+  if (writer_) {
+    // An unstable run keeps its last state for diagnosis; it is still never a result.
+    if (result_.status != "ok" || next_snapshot_ < snapshot_times_.size()) write_snapshot(t_);
+    writer_->write_history(result_.history);
+    writer_->close();
+    writer_.reset();
+  }
+  result_.wall_s = std::chrono::duration<double>(Clock::now() - wall_start_).count();
+  return result_;
+}
+
+RunResult Simulation::run() {
+  begin();
+  while (step()) {
+  }
+  return finish();
+}
+
+RunResult run(const Scene& scene, const RunOptions& options) {
+  try {
+    Simulation sim(scene, options);
+    return sim.run();
+  } catch (const std::exception& ex) {
+    RunResult r;
+    r.status = "error";
+    r.error = ex.what();
+    r.stop_reason = "error";
+    return r;
+  }
+}
+
+}  // namespace hvi

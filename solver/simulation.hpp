@@ -1,0 +1,84 @@
+#pragma once
+// The explicit Lagrangian time loop for the axisymmetric formulation (STYLE.md: LULESH's cycle).
+// Central differences: forces at x^n from the stress at n; velocities to n+1/2; positions to n+1;
+// then the elements' rates on the half-step geometry, stress, EOS and energy to n+1, and the next
+// stable step.
+#include <chrono>
+#include <memory>
+#include <vector>
+#include <string>
+
+#include "artificial_viscosity.hpp"
+#include "equation_of_state.hpp"
+#include "field_writer.hpp"
+#include "penalty_contact.hpp"
+#include "run_result.hpp"
+#include "scene.hpp"
+#include "solver.hpp"
+#include "state.hpp"
+#include "strength.hpp"
+
+namespace hvi {
+
+struct PartModel {
+  EosModel eos;
+  StrengthModel strength;
+  double density0 = 0;
+  double shear_modulus = 0;
+};
+
+class Simulation {
+ public:
+  Simulation(const Scene& scene, const RunOptions& options);
+  RunResult run();  // begin(); while (step()); finish()
+
+  // The same, one cycle at a time (tests probe the state between cycles).
+  void begin();
+  bool step();
+  RunResult finish();
+  double time() const { return t_; }
+  double time_of_impact() const { return t_impact_; }
+
+  // Read access for measurements and tests.
+  const NodeStore& nodes() const { return nodes_; }
+  const ElementStore& elements() const { return elems_; }
+  const Scene& scene() const { return scene_; }
+
+ private:
+  void initialise();
+  double initial_time_step();
+  void calc_forces_for_elems();
+  void calc_contact_forces(double dt);
+  void advance_nodes(double dt);
+  // Returns the smallest element step, or a negative value if the update failed (failure_ says why).
+  double update_elems(double dt);
+  EnergyLedger ledger() const;
+  void record_history(double t, double dt);
+  void write_snapshot(double t);
+  void write_due_snapshots();
+  void fail(std::string reason);
+
+  const Scene& scene_;
+  RunOptions options_;
+  std::vector<PartModel> models_;
+  ViscosityParams viscosity_;
+  double hourglass_kappa_ = 0.1;
+  NodeStore nodes_;
+  ElementStore elems_;
+  std::unique_ptr<PenaltyContact> contact_;
+  std::unique_ptr<FieldWriter> writer_;
+  // ledger accumulated by the loops (per radian)
+  double kinetic_ = 0, internal_ = 0, internal_end_of_step_ = 0, hourglass_work_ = 0, contact_work_ = 0, momentum_z_ = 0;
+  std::string failure_;
+  RunResult result_;
+  // time loop
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point wall_start_, loop_start_, last_progress_;
+  double t_ = 0, t_impact_ = 0, t_end_ = 0, dt_ = 0, dt_first_ = 0, min_dt_ = 0, next_history_ = 0;
+  double energy0_ = 0, momentum0_ = 0;
+  long steps_ = 0;
+  std::vector<double> snapshot_times_;
+  std::size_t next_snapshot_ = 0;
+};
+
+}  // namespace hvi

@@ -1,0 +1,21 @@
+#pragma once
+// The solver library's one entry point: run(scene) -> result (STYLE.md §5).
+#include <functional>
+#include <string>
+
+#include "run_result.hpp"
+#include "scene.hpp"
+
+namespace hvi {
+
+struct RunOptions {
+  std::string output_dir;  // where run.h5 / run.xdmf go; empty: no field output
+  // Called now and then with (simulated time, end time); progress lines go to stderr, never stdout.
+  std::function<void(double, double)> progress;
+};
+
+// Runs one scene to its end (or until it stops with status "error"). Never throws for a numerical
+// failure: that is a result with status "error" and a reason.
+RunResult run(const Scene& scene, const RunOptions& options = {});
+
+}  // namespace hvi

@@ -1,0 +1,497 @@
+// Config input (SPEC §2, §3, §8): material and scene files load into SI structs, every class of bad
+// input is refused with the field named, --set edits the raw JSON, and the CLI exits 2 on bad input
+// without writing anything.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "config_error.hpp"
+#include "material_io.hpp"
+#include "run_result_json.hpp"
+#include "scene_io.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const std::string default_scene = std::string(HVI_SOURCE_DIR) + "/configs/scenes/sphere_on_plate.json";
+
+// A fresh directory per test, removed at the end.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    path = fs::temp_directory_path() / ("hvi_test_config_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  fs::path write(const std::string& name, const std::string& text) const {
+    const fs::path file = path / name;
+    fs::create_directories(file.parent_path());
+    std::ofstream(file) << text;
+    return file;
+  }
+};
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Expects `action` to throw a ConfigError naming `field`, whose message contains `reason`.
+void expect_refused(const std::function<void()>& action, const std::string& field,
+                    const std::string& reason) {
+  try {
+    action();
+    ADD_FAILURE() << "accepted; expected refusal of " << field;
+  } catch (const hvi::ConfigError& e) {
+    EXPECT_EQ(e.field, field) << e.what();
+    EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "message must be one line";
+  }
+}
+
+// The default scene with one edit made to its raw JSON, then validated.
+void expect_scene_refused(const std::function<void(json&)>& edit, const std::string& field,
+                          const std::string& reason) {
+  json scene = hvi::load_json_file(default_scene);
+  edit(scene);
+  expect_refused([&] { hvi::scene_from_json(scene); }, field, reason);
+}
+
+json aa6061_inline() {
+  return hvi::load_json_file(std::string(HVI_SOURCE_DIR) + "/configs/materials/aa6061-t6.json");
+}
+
+json block_scene() {
+  return {{"name", "flyer_test"},
+          {"blocks",
+           {{{"name", "flyer"},
+             {"material", "aa6061-t6"},
+             {"eos", "linear"},
+             {"strength", "elastic"},
+             {"r_mm", {0, 1}},
+             {"z_mm", {0, 10}},
+             {"cells", {2, 40}},
+             {"velocity_m_s", {0, -1000}},
+             {"confine_radial", true}}}},
+          {"time", {{"end_us", 1}}}};
+}
+
+}  // namespace
+
+// ---- materials ----------------------------------------------------------------------------------
+
+TEST(ConfigMaterial, FileHasSpecValuesInSI) {
+  const hvi::Material m = hvi::load_material("aa6061-t6");
+  EXPECT_EQ(m.name, "AA6061-T6");
+  EXPECT_DOUBLE_EQ(m.density, 2700);
+  EXPECT_DOUBLE_EQ(m.youngs_modulus, 70e9);
+  EXPECT_DOUBLE_EQ(m.poisson_ratio, 0.33);
+  EXPECT_DOUBLE_EQ(m.specific_heat, 910);
+  EXPECT_DOUBLE_EQ(m.taylor_quinney, 0.9);
+  EXPECT_DOUBLE_EQ(m.room_temperature, 293);
+  EXPECT_DOUBLE_EQ(m.melting_temperature, 893);
+  EXPECT_DOUBLE_EQ(m.critical_temperature, 804);
+  EXPECT_DOUBLE_EQ(m.thermal_expansion, 2.34e-5);
+  EXPECT_DOUBLE_EQ(m.cockcroft_latham_wc, 278e6);
+  EXPECT_DOUBLE_EQ(m.strength.yield_pa, 292.6e6);
+  EXPECT_DOUBLE_EQ(m.strength.q1_pa, 2.7e6);
+  EXPECT_DOUBLE_EQ(m.strength.c1, 2160.7);
+  EXPECT_DOUBLE_EQ(m.strength.q2_pa, 79.1e6);
+  EXPECT_DOUBLE_EQ(m.strength.c2, 8.94);
+  EXPECT_DOUBLE_EQ(m.strength.rate_sensitivity, 0.001);
+  EXPECT_DOUBLE_EQ(m.strength.reference_strain_rate, 1.0);
+  EXPECT_DOUBLE_EQ(m.strength.thermal_softening_m, 1.0);
+  EXPECT_DOUBLE_EQ(m.mie_gruneisen.c0_m_s, 5240);
+  EXPECT_DOUBLE_EQ(m.mie_gruneisen.s, 1.40);
+  EXPECT_DOUBLE_EQ(m.mie_gruneisen.gamma0, 1.97);
+  EXPECT_DOUBLE_EQ(m.mie_gruneisen.a, 0.48);
+}
+
+TEST(ConfigMaterial, ConfigDirComesFromEnvironment) {
+  TempDir dir;
+  json custom = aa6061_inline();
+  custom["name"] = "Custom";
+  custom["density_kg_m3"] = 1234;
+  dir.write("materials/custom.json", custom.dump());
+  ::setenv("HVI_CONFIG_DIR", dir.path.c_str(), 1);
+  const hvi::Material m = hvi::load_material("custom");
+  EXPECT_THROW(hvi::load_material("aa6061-t6"), hvi::ConfigError);  // not in the temp configs dir
+  ::unsetenv("HVI_CONFIG_DIR");
+  EXPECT_EQ(m.name, "Custom");
+  EXPECT_DOUBLE_EQ(m.density, 1234);
+  EXPECT_EQ(hvi::config_dir(), std::string(HVI_CONFIG_DIR));
+}
+
+TEST(ConfigMaterial, OutOfRangeAndInconsistentValuesRefused) {
+  const auto refused = [](const std::function<void(json&)>& edit, const std::string& field,
+                          const std::string& reason) {
+    json m = aa6061_inline();
+    edit(m);
+    expect_refused([&] { hvi::material_from_json(m, "projectile.material"); }, field, reason);
+  };
+  refused([](json& m) { m["poisson_ratio"] = 0.5; }, "projectile.material.poisson_ratio",
+          "must be > 0 and < 0.5");
+  refused([](json& m) { m["density_kg_m3"] = -1; }, "projectile.material.density_kg_m3", "(got -1)");
+  refused([](json& m) { m["critical_temperature_k"] = 900; }, "projectile.material.critical_temperature_k",
+          "<= melting_temperature_k (893)");
+  refused([](json& m) { m["melting_temperature_k"] = 200; }, "projectile.material.melting_temperature_k",
+          "> room_temperature_k (293)");
+  refused([](json& m) { m["strength"]["yeld_mpa"] = 1; }, "projectile.material.strength.yeld_mpa",
+          "unknown key");
+  refused([](json& m) { m.erase("failure"); }, "projectile.material.failure", "is required");
+  refused([](json& m) { m["mie_gruneisen"]["s"] = "1.4"; }, "projectile.material.mie_gruneisen.s",
+          "must be a number");
+}
+
+TEST(ConfigMaterial, NameMustStayInsideConfigDir) {
+  expect_refused([] { hvi::load_material("../scenes/sphere_on_plate"); }, "material", "file stem");
+  expect_refused([] { hvi::load_material("no-such-alloy"); }, "material",
+                 "unknown material \"no-such-alloy\"");
+}
+
+TEST(ConfigMaterial, ErrorInFileNamesFieldAndFile) {
+  TempDir dir;
+  json broken = aa6061_inline();
+  broken["taylor_quinney"] = 2;
+  dir.write("materials/broken.json", broken.dump());
+  ::setenv("HVI_CONFIG_DIR", dir.path.c_str(), 1);
+  expect_refused([] { hvi::load_material("broken", "target.material"); }, "target.material.taylor_quinney",
+                 "broken.json");
+  dir.write("materials/garbled.json", "{\"density_kg_m3\": ");
+  expect_refused([] { hvi::load_material("garbled", "target.material"); }, "target.material", "invalid JSON");
+  ::unsetenv("HVI_CONFIG_DIR");
+}
+
+// ---- scenes -------------------------------------------------------------------------------------
+
+TEST(ConfigScene, DefaultSceneLoadsInSI) {
+  const hvi::Scene s = hvi::load_scene(default_scene);
+  EXPECT_EQ(s.name, "sphere_on_plate");
+  EXPECT_EQ(s.source_path, default_scene);
+  ASSERT_EQ(s.parts.size(), 2u);
+
+  const hvi::PartSpec& p = s.parts[0];
+  EXPECT_EQ(p.name, "projectile");
+  EXPECT_EQ(p.shape, hvi::Shape::sphere);
+  EXPECT_EQ(p.material_name, "aa6061-t6");
+  EXPECT_DOUBLE_EQ(p.material.density, 2700);
+  EXPECT_EQ(p.eos, hvi::EosKind::mie_gruneisen);
+  EXPECT_EQ(p.strength, hvi::StrengthKind::mjc);
+  EXPECT_DOUBLE_EQ(p.diameter, 9.53e-3);
+  EXPECT_DOUBLE_EQ(p.velocity_z, -6720);
+  EXPECT_DOUBLE_EQ(p.velocity_r, 0);
+  EXPECT_DOUBLE_EQ(s.projectile_gap, 0.05e-3);
+  EXPECT_DOUBLE_EQ(p.center_z, 0.05e-3 + 0.5 * 9.53e-3);
+
+  const hvi::PartSpec& t = s.parts[1];
+  EXPECT_EQ(t.name, "target");
+  EXPECT_EQ(t.shape, hvi::Shape::plate);
+  EXPECT_DOUBLE_EQ(t.thickness, 0.968e-3);
+  EXPECT_DOUBLE_EQ(t.radius, 40e-3);
+  EXPECT_DOUBLE_EQ(t.front_z, 0);
+  EXPECT_TRUE(t.fix_outer_edge);
+
+  EXPECT_DOUBLE_EQ(s.mesh.size, 0.25e-3);
+  EXPECT_DOUBLE_EQ(s.mesh.max_size, 2e-3);
+  EXPECT_TRUE(s.time.relative_to_impact);
+  EXPECT_DOUBLE_EQ(s.time.end, 20.4e-6);
+  ASSERT_EQ(s.time.snapshots.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.time.snapshots[1], 7.3e-6);
+  EXPECT_DOUBLE_EQ(s.time.history_interval, 0.05e-6);
+  EXPECT_TRUE(s.output.hdf5);
+  const hvi::SolverSpec defaults;  // no "solver" section: scene.hpp defaults
+  EXPECT_EQ(s.solver.cfl_safety, defaults.cfl_safety);
+  EXPECT_EQ(s.solver.max_steps, defaults.max_steps);
+}
+
+TEST(ConfigScene, BlockSceneWithInlineMaterial) {
+  json j = block_scene();
+  j["blocks"][0]["material"] = aa6061_inline();
+  const hvi::Scene s = hvi::scene_from_json(j);
+  ASSERT_EQ(s.parts.size(), 1u);
+  const hvi::PartSpec& b = s.parts[0];
+  EXPECT_EQ(b.name, "flyer");
+  EXPECT_EQ(b.shape, hvi::Shape::block);
+  EXPECT_EQ(b.material_name, "AA6061-T6");
+  EXPECT_EQ(b.eos, hvi::EosKind::linear);
+  EXPECT_EQ(b.strength, hvi::StrengthKind::elastic);
+  EXPECT_DOUBLE_EQ(b.r_max, 1e-3);
+  EXPECT_DOUBLE_EQ(b.z_max, 10e-3);
+  EXPECT_EQ(b.cells_r, 2);
+  EXPECT_EQ(b.cells_z, 40);
+  EXPECT_DOUBLE_EQ(b.velocity_z, -1000);
+  EXPECT_TRUE(b.confine_radial);
+  EXPECT_FALSE(s.time.relative_to_impact);  // no impact to count from
+}
+
+TEST(ConfigScene, UnknownKeysRefused) {
+  expect_scene_refused([](json& s) { s["colour"] = "red"; }, "colour", "unknown key");
+  expect_scene_refused([](json& s) { s["projectile"]["diameter"] = 5; }, "projectile.diameter",
+                       "did you mean \"diameter_mm\"");
+  expect_scene_refused([](json& s) { s["solver"] = {{"cfl", 0.5}}; }, "solver.cfl", "unknown key");
+}
+
+TEST(ConfigScene, WrongTypesRefused) {
+  expect_scene_refused([](json& s) { s["projectile"]["diameter_mm"] = "9.53"; }, "projectile.diameter_mm",
+                       "must be a number");
+  expect_scene_refused([](json& s) { s["target"]["fix_outer_edge"] = "yes"; }, "target.fix_outer_edge",
+                       "must be true or false");
+  expect_scene_refused([](json& s) { s["mesh"] = 0.25; }, "mesh", "must be an object");
+  expect_scene_refused([](json& s) { s["projectile"]["material"] = 7; }, "projectile.material",
+                       "material name or an inline material object");
+  expect_scene_refused([](json& s) { s["time"]["snapshots_us"] = 7.3; }, "time.snapshots_us",
+                       "array of numbers");
+  expect_refused(
+      [] {
+        json j = block_scene();
+        j["blocks"][0]["cells"] = {2.5, 40};
+        hvi::scene_from_json(j);
+      },
+      "blocks[0].cells[0]", "must be an integer");
+}
+
+TEST(ConfigScene, OutOfRangeRefused) {
+  expect_scene_refused([](json& s) { s["projectile"]["diameter_mm"] = -1; }, "projectile.diameter_mm",
+                       "must be > 0 and <= 100 (got -1)");
+  expect_scene_refused([](json& s) { s["projectile"]["velocity_km_s"] = 31; }, "projectile.velocity_km_s",
+                       "<= 30");
+  expect_scene_refused([](json& s) { s["solver"]["cfl_safety"] = 1.0; }, "solver.cfl_safety", "<= 0.9");
+  expect_scene_refused([](json& s) { s["mesh"]["size_mm"] = 0; }, "mesh.size_mm", "> 0");
+  expect_scene_refused([](json& s) { s["time"]["end_us"] = 0; }, "time.end_us", "> 0");
+  expect_scene_refused(
+      [](json& s) {
+        s["time"]["snapshots_us"] = {7, 3};
+      },
+      "time.snapshots_us[1]", "increase");
+  expect_scene_refused([](json& s) { s["target"]["thickness_mm"] = 1e300; }, "target.thickness_mm", "<= 500");
+  expect_refused(
+      [] {
+        json j = block_scene();
+        j["blocks"][0]["r_mm"] = {1, 0.5};
+        hvi::scene_from_json(j);
+      },
+      "blocks[0].r_mm", "r_min < r_max");
+}
+
+TEST(ConfigScene, NonFiniteNumbersRefused) {
+  // JSON text cannot say NaN, but a scene built in code (campaign, HTTP) can.
+  expect_scene_refused([](json& s) { s["projectile"]["diameter_mm"] = std::nan(""); },
+                       "projectile.diameter_mm", "finite");
+  expect_scene_refused([](json& s) { s["mesh"]["growth"] = std::numeric_limits<double>::infinity(); },
+                       "mesh.growth", "finite");
+}
+
+TEST(ConfigScene, StructuralRulesEnforced) {
+  expect_scene_refused([](json& s) { s.erase("target"); }, "time.relative_to",
+                       "needs both a projectile and a target");
+  expect_scene_refused([](json& s) { s["formulation"] = "3d"; }, "formulation", "not yet supported");
+  expect_scene_refused([](json& s) { s["target"].erase("thickness_mm"); }, "target.thickness_mm",
+                       "is required");
+  expect_scene_refused(
+      [](json& s) {
+        s.erase("projectile");
+        s.erase("target");
+        s.erase("time");
+      },
+      "(top level)", "at least one part");
+  expect_refused(
+      [] {
+        json j = block_scene();
+        j["blocks"].push_back(j["blocks"][0]);
+        hvi::scene_from_json(j);
+      },
+      "blocks[1].name", "used twice");
+}
+
+TEST(ConfigScene, MissingFileRefused) {
+  expect_refused([] { hvi::load_scene("/nonexistent/scene.json"); }, "/nonexistent/scene.json",
+                 "cannot open");
+}
+
+TEST(ConfigScene, BadJsonRefusedNamingFile) {
+  TempDir dir;
+  const std::string bad = dir.write("bad.json", "{\"name\": \"x\",\n \"mesh\": }").string();
+  expect_refused([&] { hvi::load_scene(bad); }, bad, "invalid JSON: parse error at line 2");
+  // A literal too large for a double is a parse error, not an infinity.
+  const std::string huge = dir.write("huge.json", "{\"mesh\": {\"size_mm\": 1e999}}").string();
+  expect_refused([&] { hvi::load_scene(huge); }, huge, "invalid JSON");
+}
+
+// ---- --set overrides ----------------------------------------------------------------------------
+
+TEST(ConfigOverride, NumbersStringsBooleansArrays) {
+  const hvi::Scene s = hvi::load_scene(
+      default_scene, {"target.thickness_mm=0.8", "mesh.size_mm=0.5", "projectile.eos=linear",
+                      "target.fix_outer_edge=false", "time.snapshots_us=[1,2,3,4]", "name=thin_plate"});
+  EXPECT_DOUBLE_EQ(s.parts[1].thickness, 0.8e-3);
+  EXPECT_DOUBLE_EQ(s.mesh.size, 0.5e-3);
+  EXPECT_EQ(s.parts[0].eos, hvi::EosKind::linear);
+  EXPECT_FALSE(s.parts[1].fix_outer_edge);
+  ASSERT_EQ(s.time.snapshots.size(), 4u);
+  EXPECT_DOUBLE_EQ(s.time.snapshots[3], 4e-6);
+  EXPECT_EQ(s.name, "thin_plate");
+}
+
+TEST(ConfigOverride, ArrayElementsByBracketOrDot) {
+  json j = block_scene();
+  hvi::apply_override(j, "blocks[0].cells=[4,4]");
+  hvi::apply_override(j, "blocks.0.r_mm[1]=2.5");
+  hvi::apply_override(j, "blocks[0].material=aa6061-t6");
+  const hvi::Scene s = hvi::scene_from_json(j);
+  EXPECT_EQ(s.parts[0].cells_r, 4);
+  EXPECT_EQ(s.parts[0].cells_z, 4);
+  EXPECT_DOUBLE_EQ(s.parts[0].r_max, 2.5e-3);
+}
+
+TEST(ConfigOverride, CreatesMissingSection) {
+  json j = hvi::load_json_file(default_scene);
+  ASSERT_FALSE(j.contains("solver"));
+  hvi::apply_override(j, "solver.cfl_safety=0.5");
+  EXPECT_DOUBLE_EQ(hvi::scene_from_json(j).solver.cfl_safety, 0.5);
+}
+
+TEST(ConfigOverride, UnknownPathRefused) {
+  json j = hvi::load_json_file(default_scene);
+  hvi::apply_override(j, "target.thicknes_mm=0.8");
+  expect_refused([&] { hvi::scene_from_json(j); }, "target.thicknes_mm", "unknown key");
+  expect_refused([] { hvi::load_scene(default_scene, {"nosuch.section.key=1"}); }, "nosuch", "unknown key");
+  expect_refused([] { hvi::load_scene(default_scene, {"blocks[0].cells=[4,4]"}); }, "blocks",
+                 "no such array");
+  expect_refused([] { hvi::load_scene(default_scene, {"time.snapshots_us[3]=1"}); }, "time.snapshots_us[3]",
+                 "out of range");
+  expect_refused([] { hvi::load_scene(default_scene, {"projectile.material.density_kg_m3=1"}); },
+                 "projectile.material", "not an object");
+}
+
+TEST(ConfigOverride, MalformedAssignmentsRefused) {
+  json j = hvi::load_json_file(default_scene);
+  expect_refused([&] { hvi::apply_override(j, "mesh.size_mm"); }, "--set", "key.path=value");
+  expect_refused([&] { hvi::apply_override(j, "mesh..size_mm=1"); }, "--set", "empty key");
+  expect_refused([&] { hvi::apply_override(j, "time.snapshots_us[x]=1"); }, "--set", "array index");
+  expect_refused([&] { hvi::apply_override(j, "mesh.size_mm=1e999"); }, "mesh.size_mm", "finite");
+  expect_refused([&] { hvi::apply_override(j, "mesh.size_mm=nan"); }, "mesh.size_mm", "finite");
+}
+
+// ---- run result JSON ----------------------------------------------------------------------------
+
+TEST(ConfigRunResult, KeysAndNonFiniteAsNull) {
+  hvi::RunResult r;
+  r.stop_reason = "end_time";
+  r.steps = 12;
+  r.final_dt = 2e-9;
+  r.energy_error = std::nan("");
+  r.measurements.residual_velocity_pct = 88.5;
+  r.measurements.hole_diameter_mm = std::numeric_limits<double>::infinity();
+  r.initial_energy.kinetic = 10;
+  r.initial_energy.internal = 1;
+  json j = hvi::to_json(r);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_FALSE(j.contains("error"));
+  EXPECT_FALSE(j.contains("outcome"));
+  EXPECT_TRUE(j["energy_error"].is_null());
+  EXPECT_DOUBLE_EQ(j["measurements"]["residual_velocity_pct"].get<double>(), 88.5);
+  EXPECT_TRUE(j["measurements"]["hole_diameter_mm"].is_null());
+  EXPECT_TRUE(j["measurements"]["cloud_diameter_mm"].is_null());
+  EXPECT_DOUBLE_EQ(j["final_dt_ns"].get<double>(), 2);
+  EXPECT_DOUBLE_EQ(j["energy"]["initial"]["total_j"].get<double>(), 11);
+  EXPECT_TRUE(j["hdf5"].is_null());
+  EXPECT_TRUE(j["warnings"].is_array());
+  for (const char* key : {"stop_reason", "steps", "elements", "particles", "wall_s", "nodes", "time_us",
+                          "min_dt_ns", "momentum_error", "hourglass_fraction", "us_per_element_cycle"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j.dump().find("NaN"), std::string::npos);
+
+  r.status = "error";
+  r.error = "dt collapsed";
+  r.hdf5_path = "out/x/run.h5";
+  j = hvi::to_json(r);
+  EXPECT_EQ(j["error"], "dt collapsed");
+  EXPECT_EQ(j["hdf5"], "out/x/run.h5");
+}
+
+// ---- the command line ---------------------------------------------------------------------------
+
+namespace {
+
+struct Outcome {
+  int exit_status;
+  std::string stdout_text, stderr_text;
+};
+
+Outcome run_hvi(const std::string& args, const TempDir& dir) {
+  const fs::path out = dir.path / "stdout.txt", err = dir.path / "stderr.txt";
+  const std::string command =
+      std::string(HVI_BINARY) + " " + args + " > " + out.string() + " 2> " + err.string();
+  const int status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(out), read_text(err)};
+}
+
+int count_lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+}  // namespace
+
+TEST(ConfigCli, BadSetExitsTwoNamingFieldAndWritesNothing) {
+  TempDir dir;
+  const fs::path out = dir.path / "run_out";
+  const Outcome o =
+      run_hvi("run " + default_scene + " --set projectile.diameter_mm=-1 --out " + out.string(), dir);
+  EXPECT_EQ(o.exit_status, 2);
+  EXPECT_EQ(count_lines(o.stderr_text), 1) << o.stderr_text;
+  EXPECT_NE(o.stderr_text.find("projectile.diameter_mm"), std::string::npos) << o.stderr_text;
+  EXPECT_TRUE(o.stdout_text.empty());
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(ConfigCli, UnknownSetPathExitsTwo) {
+  TempDir dir;
+  const fs::path out = dir.path / "run_out";
+  const Outcome o =
+      run_hvi("run " + default_scene + " --set mesh.sise_mm=0.5 --out " + out.string() + " --json", dir);
+  EXPECT_EQ(o.exit_status, 2);
+  EXPECT_EQ(count_lines(o.stderr_text), 1) << o.stderr_text;
+  EXPECT_NE(o.stderr_text.find("mesh.sise_mm: unknown key"), std::string::npos) << o.stderr_text;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(ConfigCli, BadArgumentsExitTwo) {
+  TempDir dir;
+  const fs::path out = dir.path / "run_out";
+  Outcome o = run_hvi("run " + default_scene + " --frobnicate --out " + out.string(), dir);
+  EXPECT_EQ(o.exit_status, 2);
+  EXPECT_NE(o.stderr_text.find("--frobnicate"), std::string::npos) << o.stderr_text;
+  o = run_hvi("run /nonexistent/scene.json --out " + out.string(), dir);
+  EXPECT_EQ(o.exit_status, 2);
+  EXPECT_NE(o.stderr_text.find("/nonexistent/scene.json"), std::string::npos) << o.stderr_text;
+  EXPECT_FALSE(fs::exists(out));
+  o = run_hvi("campaign x.json", dir);
+  EXPECT_EQ(o.exit_status, 2);
+  EXPECT_NE(o.stderr_text.find("not implemented yet"), std::string::npos);
+}
+
+TEST(ConfigCli, VersionAndHelp) {
+  TempDir dir;
+  Outcome o = run_hvi("--version", dir);
+  EXPECT_EQ(o.exit_status, 0);
+  EXPECT_EQ(o.stdout_text, std::string("hvi ") + HVI_VERSION + "\n");
+  o = run_hvi("help", dir);
+  EXPECT_EQ(o.exit_status, 0);
+  EXPECT_NE(o.stdout_text.find("hvi run SCENE.json"), std::string::npos);
+}

@@ -1,0 +1,38 @@
+#pragma once
+// Shared scene builders for the verification tests: small programmatic scenes, so each test states
+// its geometry next to the closed form it checks.
+#include <string>
+
+#include "material_io.hpp"
+#include "scene.hpp"
+
+namespace hvi::test {
+
+inline Material aa6061() { return load_material("aa6061-t6"); }
+
+inline PartSpec block(const std::string& name, double r0_mm, double r1_mm, double z0_mm, double z1_mm,
+                      int cells_r, int cells_z, EosKind eos, StrengthKind strength) {
+  PartSpec p;
+  p.name = name;
+  p.material_name = "aa6061-t6";
+  p.material = aa6061();
+  p.eos = eos;
+  p.strength = strength;
+  p.shape = Shape::block;
+  p.r_min = r0_mm * 1e-3; p.r_max = r1_mm * 1e-3;
+  p.z_min = z0_mm * 1e-3; p.z_max = z1_mm * 1e-3;
+  p.cells_r = cells_r; p.cells_z = cells_z;
+  return p;
+}
+
+inline Scene blocks_scene(const std::string& name, double end_us) {
+  Scene s;
+  s.name = name;
+  s.time.relative_to_impact = false;
+  s.time.end = end_us * 1e-6;
+  s.time.history_interval = 0.0;  // every step: the tests read histories
+  s.output.hdf5 = false;
+  return s;
+}
+
+}  // namespace hvi::test

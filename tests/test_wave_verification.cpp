@@ -1,0 +1,162 @@
+// Tier 1 (analytic) and tier 2 (conservation) checks of the explicit axisymmetric solver in motion.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "simulation.hpp"
+#include "test_support.hpp"
+
+using namespace hvi;
+using test::block;
+
+namespace {
+
+int nearest_node(const NodeStore& nodes, double r, double z) {
+  int best = 0;
+  double best_d = 1e300;
+  for (int n = 0; n < nodes.size(); ++n) {
+    const double d = std::hypot(nodes.r[n] - r, nodes.z[n] - z);
+    if (d < best_d) { best_d = d; best = n; }
+  }
+  return best;
+}
+
+// First time the signal reaches `level` (linear interpolation between samples).
+double crossing_time(const std::vector<double>& t, const std::vector<double>& v, double level) {
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if ((v[i - 1] - level) * (v[i] - level) <= 0 && v[i] != v[i - 1])
+      return t[i - 1] + (level - v[i - 1]) / (v[i] - v[i - 1]) * (t[i] - t[i - 1]);
+  return -1;
+}
+
+double longitudinal_wave_speed(const Material& m) {
+  return std::sqrt((m.bulk_modulus() + 4.0 / 3.0 * m.shear_modulus()) / m.density);
+}
+
+}  // namespace
+
+// A laterally confined column (v_r = 0 everywhere: uniaxial strain) struck by an elastic flyer: the
+// longitudinal wave runs at c_L = sqrt((K + 4G/3)/rho). Timing between two stations removes the
+// contact's own delay. Tolerance 2% (issue #2).
+TEST(Verification, ConfinedColumnWaveSpeed) {
+  Scene scene = test::blocks_scene("column-wave", 7.0);
+  auto flyer = block("flyer", 0, 0.5, 0.0, 5.0, 2, 20, EosKind::linear, StrengthKind::elastic);
+  flyer.velocity_z = -20.0;
+  flyer.confine_radial = true;
+  auto column = block("column", 0, 0.5, -50.0, -0.01, 2, 200, EosKind::linear, StrengthKind::elastic);
+  column.confine_radial = true;
+  scene.parts = {flyer, column};
+
+  Simulation sim(scene, {});
+  const int upper = nearest_node(sim.nodes(), 0.0, -10e-3), lower = nearest_node(sim.nodes(), 0.0, -35e-3);
+  std::vector<double> t, v_upper, v_lower;
+  sim.begin();
+  while (sim.step()) {
+    t.push_back(sim.time());
+    v_upper.push_back(-sim.nodes().vz[upper]);
+    v_lower.push_back(-sim.nodes().vz[lower]);
+  }
+  const RunResult r = sim.finish();
+  ASSERT_EQ(r.status, "ok") << r.error;
+  const double up = 10.0;  // symmetric elastic impact: half the flyer speed
+  const double t1 = crossing_time(t, v_upper, 0.5 * up), t2 = crossing_time(t, v_lower, 0.5 * up);
+  ASSERT_GT(t1, 0);
+  ASSERT_GT(t2, t1);
+  const double c_l = longitudinal_wave_speed(test::aa6061());
+  const double measured = 25e-3 / (t2 - t1);
+  std::printf("wave speed %.1f m/s, closed form %.1f m/s, error %.3f%%\n", measured, c_l, 100 * (measured / c_l - 1));
+  EXPECT_NEAR(measured, c_l, 0.02 * c_l);
+  // and the particle velocity behind the front is half the flyer speed (elastic, equal impedances)
+  EXPECT_NEAR(v_lower.back(), up, 0.05 * up);
+}
+
+// Symmetric Al-on-Al flyer plate at 2 km/s in uniaxial strain: the shocked state has u_p = 1 km/s
+// and the plateau pressure is the Hugoniot's rho0 (c0 + s u_p) u_p (issue #2: within 3%).
+TEST(Verification, FlyerPlateHugoniotPressure) {
+  Scene scene = test::blocks_scene("flyer-plate", 1.0);
+  auto flyer = block("flyer", 0, 0.5, 0.0, 4.0, 2, 32, EosKind::mie_gruneisen, StrengthKind::mjc);
+  flyer.velocity_z = -2000.0;
+  flyer.confine_radial = true;
+  auto target = block("target", 0, 0.5, -12.0, -0.005, 2, 96, EosKind::mie_gruneisen, StrengthKind::mjc);
+  target.confine_radial = true;
+  scene.parts = {flyer, target};
+
+  Simulation sim(scene, {});
+  const RunResult r = sim.run();
+  ASSERT_EQ(r.status, "ok") << r.error;
+  // At 1 us the shock (Us = 6.64 km/s) is ~6.6 mm into the target and the release from the flyer's
+  // rear face has not caught up: average the pressure of target elements between 1.5 and 4 mm deep.
+  const ElementStore& e = sim.elements();
+  const NodeStore& n = sim.nodes();
+  double sum = 0, particle_velocity = 0;
+  int count = 0;
+  for (int k = 0; k < e.size(); ++k) {
+    if (e.part[k] != 1) continue;
+    double zc = 0, vz = 0;
+    for (int i : e.nodes[k]) { zc += 0.25 * n.z[i]; vz += 0.25 * n.vz[i]; }
+    if (zc < -4.0e-3 || zc > -1.5e-3) continue;
+    sum += e.pressure[k];
+    particle_velocity += -vz;
+    ++count;
+  }
+  ASSERT_GT(count, 10);
+  const double p = sum / count, up_measured = particle_velocity / count;
+  const double up = 1000.0, hugoniot = 2700.0 * (5240.0 + 1.40 * up) * up;
+  std::printf("plateau pressure %.3f GPa, Hugoniot %.3f GPa (%.2f%%), u_p %.1f m/s\n", p / 1e9, hugoniot / 1e9,
+              100 * (p / hugoniot - 1), up_measured);
+  EXPECT_NEAR(p, hugoniot, 0.03 * hugoniot);
+  EXPECT_NEAR(up_measured, up, 0.02 * up);
+}
+
+// Two elastic cylinders collide and separate: total energy (kinetic + internal + hourglass +
+// contact) is conserved within 0.5%, axial momentum to round-off (issue #2).
+TEST(Verification, ElasticImpactConservesEnergyAndMomentum) {
+  Scene scene = test::blocks_scene("elastic-impact", 6.0);
+  auto flyer = block("flyer", 0, 3.0, 0.0, 3.0, 12, 12, EosKind::linear, StrengthKind::elastic);
+  flyer.velocity_z = -50.0;
+  auto target = block("target", 0, 5.0, -6.0, -0.02, 20, 24, EosKind::linear, StrengthKind::elastic);
+  scene.parts = {flyer, target};
+  Simulation sim(scene, {});
+  const RunResult r = sim.run();
+  ASSERT_EQ(r.status, "ok") << r.error;
+  std::printf("energy error %.3e, momentum error %.3e, steps %ld, contact energy at end %.3e J of %.3e J\n",
+              r.energy_error, r.momentum_error, r.steps, r.final_energy.contact, r.initial_energy.total());
+  EXPECT_LT(r.energy_error, 5e-3);
+  EXPECT_LT(r.momentum_error, 1e-11);
+  // The collision really happened: the flyer lost most of its momentum to the target.
+  EXPECT_LT(r.final_energy.kinetic, 0.9 * r.initial_energy.kinetic);
+}
+
+// Breathing mode of a thin free ring (plane stress in the hoop direction): with only the hoop
+// terms to restore it, r(t) oscillates at omega = sqrt(E/rho)/R. Period within 1%.
+TEST(Verification, ThinRingBreathingModeChecksHoopTerms) {
+  const double R = 50e-3;
+  Scene scene = test::blocks_scene("ring", 130.0);
+  auto ring = block("ring", 49.5, 50.5, 0.0, 1.0, 2, 2, EosKind::linear, StrengthKind::elastic);
+  ring.velocity_r = 1.0;
+  scene.parts = {ring};
+  Simulation sim(scene, {});
+  std::vector<double> t, v;
+  sim.begin();
+  while (sim.step()) {
+    double mv = 0, m = 0;
+    for (int k = 0; k < sim.nodes().size(); ++k) { mv += sim.nodes().mass[k] * sim.nodes().vr[k]; m += sim.nodes().mass[k]; }
+    t.push_back(sim.time());
+    v.push_back(mv / m);
+  }
+  const RunResult r = sim.finish();
+  ASSERT_EQ(r.status, "ok") << r.error;
+  // Downward zero crossings of the mean radial velocity are one period apart.
+  std::vector<double> crossings;
+  for (std::size_t i = 1; i < v.size(); ++i)
+    if (v[i - 1] > 0 && v[i] <= 0) crossings.push_back(t[i - 1] + v[i - 1] / (v[i - 1] - v[i]) * (t[i] - t[i - 1]));
+  ASSERT_GE(crossings.size(), 2u);
+  const double period = crossings[1] - crossings[0];
+  const Material m = test::aa6061();
+  const double expected = 2 * std::numbers::pi * R / std::sqrt(m.youngs_modulus / m.density);
+  std::printf("ring period %.4f us, closed form %.4f us (%.3f%%), energy error %.2e\n", period * 1e6, expected * 1e6,
+              100 * (period / expected - 1), r.energy_error);
+  EXPECT_NEAR(period, expected, 0.01 * expected);
+  EXPECT_LT(r.energy_error, 1e-3);
+}
