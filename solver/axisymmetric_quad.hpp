@@ -32,6 +32,17 @@ inline QuadGeometry quad_geometry(const double r[4], const double z[4]) {
   return g;
 }
 
+// A quad is usable by one-point integration only while it is strictly convex: every corner's
+// cross product of its two edges positive (a positive total area alone lets one corner fold in).
+inline bool quad_is_convex(const double r[4], const double z[4]) {
+  for (int i = 0; i < 4; ++i) {
+    const int prev = (i + 3) & 3, next = (i + 1) & 3;
+    const double cross = (r[next] - r[i]) * (z[prev] - z[i]) - (z[next] - z[i]) * (r[prev] - r[i]);
+    if (!(cross > 0.0)) return false;
+  }
+  return true;
+}
+
 // Characteristic length for the CFL limit: area over the longest diagonal.
 inline double quad_length(const double r[4], const double z[4], double area) {
   const double d1 = (r[2] - r[0]) * (r[2] - r[0]) + (z[2] - z[0]) * (z[2] - z[0]);

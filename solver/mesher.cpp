@@ -12,7 +12,7 @@ namespace hvi {
 
 namespace {
 
-// Butterfly layout of the half disc (tuned in tests/test_mesher.cpp's quality checks): the central
+// Butterfly layout of the half disc (quality checked in tests/test_mesher.cpp): the central
 // half block spans r in [0, a], z in [-a, a] with a = kBlockHalfSide R, its three outer sides pushed
 // a fraction kSideBulge of the way towards the circle of radius a√2 through its corners. The bulge
 // opens the O-grid's corner angles (135° for a flat square) and evens out the layer's thickness.
@@ -223,7 +223,8 @@ std::vector<double> plate_radial_nodes(double radius, double size, double fine_r
   // The whole plate is fine: uniform widths as close to size as fits.
   auto uniform = [&](int count) {
     std::vector<double> nodes(count + 1);
-    for (int k = 0; k <= count; ++k) nodes[k] = radius * k / count;
+    for (int k = 0; k < count; ++k) nodes[k] = radius * k / count;
+    nodes[count] = radius;
     return nodes;
   };
   const int fine_cells = static_cast<int>(std::lround(fine_end / size));
@@ -294,8 +295,8 @@ void add_block(Mesh& mesh, int part, double r_min, double r_max, double z_min, d
 }
 
 Mesh build_mesh(const Scene& scene) {
-  // The plate's fine zone defaults to 1.5 projectile diameters: the crater and the debris that
-  // leaves it stay within about that radius (SPEC §3 plates are ~8 D across).
+  // The plate's fine zone defaults to 1.5 projectile diameters (MeshSpec::fine_radius = 0): wide
+  // enough for the perforation and its lip, a fraction of the ~8 D plates of SPEC §3.
   double projectile_diameter = 0;
   for (const PartSpec& p : scene.parts) {
     if (p.shape == Shape::sphere) {

@@ -3,7 +3,9 @@
 // one part is checked against the boundary segments of every other part it may touch.
 // Force per radian on a penetrating node: F = k delta n, k = s m* / dt^2 (LS-DYNA SOFT=1-like
 // soft constraint; m* the reduced mass of node and segment point), so the contact oscillator has
-// omega dt = sqrt(s) whatever the masses: stable for s < ~1 beside the elements' own limit.
+// omega dt = sqrt(s) whatever the masses. The current dt is used: with a fixed reference step, a
+// shock that shortens the step (2 km/s flyer plate) softened the contact until nodes passed the
+// accepted depth and went through.
 // The equal and opposite force goes to the segment's two nodes by their linear shape functions,
 // so momentum is conserved exactly.
 #include <array>
@@ -23,7 +25,7 @@ class PenaltyContact {
   PenaltyContact(const NodeStore& nodes, const ElementStore& elems, int num_parts, double penalty_scale);
 
   // Adds contact forces to nodes.fr/fz and records them in fr_contact/fz_contact (which it zeroes
-  // first for the surface nodes). Returns the number of penetrating nodes.
+  // first for the surface nodes). dt is the step about to be taken. Returns the number of penetrating nodes.
   int apply(NodeStore& nodes, double dt);
 
   // The step limit from closing speed: no node closes more than `fraction` of the shortest segment

@@ -192,9 +192,9 @@ double Simulation::update_elems(double dt) {
     }
     const QuadGeometry gh = quad_geometry(rh, zh);
     const QuadGeometry gn = quad_geometry(r, z);
-    if (!(gn.area > 0.0 && gn.volume > 0.0)) {
+    if (!(gn.area > 0.0 && gn.volume > 0.0) || !quad_is_convex(r, z)) {
       failure_ = "element " + std::to_string(e) + " of part '" + scene_.parts[elems_.part[e]].name +
-                 "' inverted" + format(" at r = %.3f mm, z = %.3f mm", 250.0 * (r[0] + r[1] + r[2] + r[3]),
+                 "' inverted (a corner folded)" + format(" at r = %.3f mm, z = %.3f mm", 250.0 * (r[0] + r[1] + r[2] + r[3]),
                                        250.0 * (z[0] + z[1] + z[2] + z[3]));
       return -1.0;
     }
@@ -382,6 +382,12 @@ bool Simulation::step() {
   const double e_now = ledger().total();
   const double err = std::abs(e_now - energy0_) / (energy0_ > 0 ? energy0_ : 1.0);
   if (!std::isfinite(e_now)) { fail("non-finite energy"); return false; }
+  // Penalty contact stores energy while nodes overlap; net work *done by* contact (negative
+  // absorbed energy) beyond the limit means contact is creating energy: unstable, not physics.
+  if (-contact_work_ * kTwoPi > sp.energy_error_limit * (energy0_ > 0 ? energy0_ : 1.0)) {
+    fail(format("contact created energy (%.3g of the initial energy): unstable contact", -contact_work_ * kTwoPi / energy0_));
+    return false;
+  }
   if (err > sp.energy_error_limit) {
     fail(format("energy error %.3g exceeds its limit %.3g", err, sp.energy_error_limit));
     return false;

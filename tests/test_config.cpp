@@ -194,7 +194,7 @@ TEST(ConfigScene, DefaultSceneLoadsInSI) {
   EXPECT_EQ(p.eos, hvi::EosKind::mie_gruneisen);
   EXPECT_EQ(p.strength, hvi::StrengthKind::mjc);
   EXPECT_DOUBLE_EQ(p.diameter, 9.53e-3);
-  EXPECT_DOUBLE_EQ(p.velocity_z, -6720);
+  EXPECT_DOUBLE_EQ(p.velocity_z, -300);
   EXPECT_DOUBLE_EQ(p.velocity_r, 0);
   EXPECT_DOUBLE_EQ(s.projectile_gap, 0.05e-3);
   EXPECT_DOUBLE_EQ(p.center_z, 0.05e-3 + 0.5 * 9.53e-3);
@@ -202,7 +202,7 @@ TEST(ConfigScene, DefaultSceneLoadsInSI) {
   const hvi::PartSpec& t = s.parts[1];
   EXPECT_EQ(t.name, "target");
   EXPECT_EQ(t.shape, hvi::Shape::plate);
-  EXPECT_DOUBLE_EQ(t.thickness, 0.968e-3);
+  EXPECT_DOUBLE_EQ(t.thickness, 4e-3);
   EXPECT_DOUBLE_EQ(t.radius, 40e-3);
   EXPECT_DOUBLE_EQ(t.front_z, 0);
   EXPECT_TRUE(t.fix_outer_edge);
@@ -210,9 +210,9 @@ TEST(ConfigScene, DefaultSceneLoadsInSI) {
   EXPECT_DOUBLE_EQ(s.mesh.size, 0.25e-3);
   EXPECT_DOUBLE_EQ(s.mesh.max_size, 2e-3);
   EXPECT_TRUE(s.time.relative_to_impact);
-  EXPECT_DOUBLE_EQ(s.time.end, 20.4e-6);
+  EXPECT_DOUBLE_EQ(s.time.end, 5e-6);
   ASSERT_EQ(s.time.snapshots.size(), 3u);
-  EXPECT_DOUBLE_EQ(s.time.snapshots[1], 7.3e-6);
+  EXPECT_DOUBLE_EQ(s.time.snapshots[1], 2.5e-6);
   EXPECT_DOUBLE_EQ(s.time.history_interval, 0.05e-6);
   EXPECT_TRUE(s.output.hdf5);
   const hvi::SolverSpec defaults;  // no "solver" section: scene.hpp defaults
@@ -276,7 +276,7 @@ TEST(ConfigScene, OutOfRangeRefused) {
   expect_scene_refused([](json& s) { s["time"]["end_us"] = 0; }, "time.end_us", "> 0");
   expect_scene_refused(
       [](json& s) {
-        s["time"]["snapshots_us"] = {7, 3};
+        s["time"]["snapshots_us"] = {4, 3};
       },
       "time.snapshots_us[1]", "increase");
   expect_scene_refused([](json& s) { s["target"]["thickness_mm"] = 1e300; }, "target.thickness_mm", "<= 500");

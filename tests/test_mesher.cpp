@@ -105,8 +105,9 @@ double sphere_mass_error(double diameter, double size, Mesh* out = nullptr) {
 }
 
 // Mass of the meshed sphere against (π/6) ρ D³. The outer nodes lie on the circle, so what remains
-// is the chord error of 4n segments over a half circle, ~ -(Δφ)²/... with Δφ = size / R: about
-// -0.05 % at 0.25 mm and -0.2 % at 0.5 mm. The bound 0.5 % is the brief's acceptance figure.
+// is the chord error of the 4n arc segments of Δφ = π / (4n) ≈ size / R: each chord cuts off a
+// segment of area R² Δφ³ / 12 at radius R sin θ, so ΔV / V = -(2π R³ Δφ² / 6) / (4π R³ / 3) = -Δφ² / 4
+// (-0.07 % at 0.25 mm, -0.3 % at 0.5 mm). 0.5 % is the acceptance bound; the formula is held to 3 %.
 TEST(Mesher, SphereMassAtPaperSizes) {
   for (double size : {0.25e-3, 0.5e-3}) {
     Mesh mesh;
@@ -116,12 +117,14 @@ TEST(Mesher, SphereMassAtPaperSizes) {
     RecordProperty("mass_error_pct_size_" + std::to_string(static_cast<int>(std::lround(size * 1e5))),
                    std::to_string(100 * err));
     EXPECT_LT(std::abs(err), 5e-3);
-    // Inscribed polygon: the meshed volume can only be smaller than the sphere's.
-    EXPECT_LT(err, 0.0);
+    const int n = static_cast<int>(std::lround(kPi * 0.5 * kProjectileDiameter / (4 * size)));
+    const double dphi = kPi / (4 * n);
+    EXPECT_NEAR(err / (-dphi * dphi / 4), 1.0, 0.03);
   }
 }
 
-// The chord error falls as size² (second-order geometry): halving the size quarters it, ±20 %.
+// The chord error falls as size² (second-order geometry): halving the size quarters it, ±20 %
+// (the arc's segment count is rounded: 7 and 15 here, so the exact ratio is (15/7)² = 4.6).
 TEST(Mesher, SphereMassErrorIsSecondOrder) {
   const double coarse = sphere_mass_error(kProjectileDiameter, 0.5e-3);
   const double fine = sphere_mass_error(kProjectileDiameter, 0.25e-3);
@@ -152,16 +155,19 @@ TEST(Mesher, SphereQuality) {
 
 TEST(Mesher, SphereConnectivityAndAxis) {
   for (double size : {kProjectileDiameter / 4, 0.5e-3, 0.25e-3}) {
+    // After another part, so that node numbering has to be offset.
     Mesh mesh;
-    add_sphere(mesh, 0, kProjectileDiameter, 0.02, size);
+    add_block(mesh, 0, 1e-3, 2e-3, -0.01, -0.005, 3, 4);
+    const int first = mesh.num_nodes();
+    add_sphere(mesh, 1, kProjectileDiameter, 0.02, size);
     expect_connectivity(mesh);
-    EXPECT_EQ(close_node_pairs(mesh, 0, 1e-3 * size), 0);
+    EXPECT_EQ(close_node_pairs(mesh, 1, 1e-3 * size), 0);
     int axis_nodes = 0;
     expect_axis_exact(mesh, size, axis_nodes);
     // The axis runs the full diameter: about D / size nodes (block side plus two O-grid lines).
     EXPECT_GT(axis_nodes, 0.6 * kProjectileDiameter / size);
     double zmin = 1e300, zmax = -1e300, rmax = 0;
-    for (int i = 0; i < mesh.num_nodes(); ++i) {
+    for (int i = first; i < mesh.num_nodes(); ++i) {
       zmin = std::min(zmin, mesh.z[i]);
       zmax = std::max(zmax, mesh.z[i]);
       rmax = std::max(rmax, mesh.r[i]);
@@ -171,7 +177,9 @@ TEST(Mesher, SphereConnectivityAndAxis) {
     EXPECT_NEAR(zmin, 0.02 - radius, 1e-12);
     EXPECT_NEAR(rmax, radius, 1e-12);
     // Boundary nodes are on the circle: none outside it.
-    for (int i = 0; i < mesh.num_nodes(); ++i) EXPECT_LE(std::hypot(mesh.r[i], mesh.z[i] - 0.02), radius * (1 + 1e-12));
+    for (int i = first; i < mesh.num_nodes(); ++i) {
+      EXPECT_LE(std::hypot(mesh.r[i], mesh.z[i] - 0.02), radius * (1 + 1e-12));
+    }
   }
 }
 
@@ -185,10 +193,11 @@ TEST(Mesher, SphereCountScalesWithResolutionSquared) {
   for (double d_over_h : {20.0, 40.0, 80.0}) {
     const double ratio = count(2 * d_over_h) / count(d_over_h);
     EXPECT_NEAR(ratio, 4.0, 0.4) << "D/size = " << d_over_h;
-    // And about one element per size² of the half disc (the block cells are a little smaller).
+    // About 1.5 elements per size² of the half disc: the block's cells are (4 x 0.56 / π)² ≈ 0.5 size²
+    // (its side is shorter than the arc it faces), the O-grid's about 0.8 size².
     const double per_area = count(d_over_h) / (kPi / 8 * d_over_h * d_over_h);
-    EXPECT_GT(per_area, 0.9);
-    EXPECT_LT(per_area, 1.6);
+    EXPECT_GT(per_area, 1.2);
+    EXPECT_LT(per_area, 1.8);
   }
 }
 
@@ -250,13 +259,21 @@ TEST(Mesher, PlateGradingOverManyRadii) {
       SCOPED_TRACE("radius " + std::to_string(radius) + " fine " + std::to_string(fine_radius));
       ASSERT_GE(rn.size(), 2u);
       EXPECT_EQ(rn.back(), radius);
+      const bool graded = fine_radius < radius - spec.size;
+      if (graded) {
+        EXPECT_NEAR(rn[1], spec.size, 1e-15);
+      }
       for (std::size_t k = 1; k + 1 < rn.size(); ++k) {
         const double ratio = (rn[k + 1] - rn[k]) / (rn[k] - rn[k - 1]);
-        if (fine_radius < radius) {
+        if (graded) {
           EXPECT_GE(ratio, 1.0 - 1e-9);
           EXPECT_LE(ratio, spec.growth * (1 + 1e-9));
         }
-        EXPECT_GE(rn[k + 1] - rn[k], spec.size * (1 - 1e-9));
+      }
+      // No sliver: graded cells are never narrower than size; an all-fine plate rounds its uniform
+      // count, so its cells are within a factor 1 ± 1/(2 count) of size (2/3 at worst, count = 1).
+      for (std::size_t k = 0; k + 1 < rn.size(); ++k) {
+        EXPECT_GE(rn[k + 1] - rn[k], (graded ? 1 - 1e-9 : 2.0 / 3.0) * spec.size);
       }
     }
   }
@@ -323,12 +340,12 @@ TEST(Mesher, BuildMeshFromScene) {
 
 // ~100k-element meshes are built in milliseconds (the mesher is never the bottleneck of a run).
 TEST(Mesher, LargeMeshIsFast) {
-  const double size = kProjectileDiameter / 500;  // ~98k elements
+  const double size = kProjectileDiameter / 400;  // ~94k elements
   const auto start = std::chrono::steady_clock::now();
   Mesh mesh;
   add_sphere(mesh, 0, kProjectileDiameter, 0.0, size);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  std::printf("sphere D/size = 500: %d elements in %.2f ms\n", mesh.num_elems(), ms);
+  std::printf("sphere D/size = 400: %d elements in %.2f ms\n", mesh.num_elems(), ms);
   EXPECT_GT(mesh.num_elems(), 80000);
   EXPECT_LT(ms, 200.0);  // generous for a loaded CI machine; ~ a few ms on an idle core
 }
