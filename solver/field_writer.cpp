@@ -274,7 +274,7 @@ FieldWriter::FieldWriter(std::string path, const int* elem_part, int num_elems)
 
   w.write_string_attribute(w.file, "description",
                            "hvi run output: axisymmetric fields (r, z) and time histories; "
-                           "energies and momenta per radian",
+                           "energies and axial momentum of the full body of revolution (2 pi x per radian)",
                            "/");
   Handle mesh = w.create_group(w.file, "mesh");
   w.write_dataset(mesh.get(), "part", "/mesh/part", {hsize_t(num_elems)}, true, elem_part, nullptr);
@@ -388,12 +388,12 @@ void FieldWriter::write_history(const std::vector<HistorySample>& history) {
   static constexpr Column kColumns[] = {
       {"time_s", "s", [](const HistorySample& s) { return s.time; }},
       {"dt_s", "s", [](const HistorySample& s) { return s.dt; }},
-      {"kinetic_j", "J/rad", [](const HistorySample& s) { return s.energy.kinetic; }},
-      {"internal_j", "J/rad", [](const HistorySample& s) { return s.energy.internal; }},
-      {"hourglass_j", "J/rad", [](const HistorySample& s) { return s.energy.hourglass; }},
-      {"contact_j", "J/rad", [](const HistorySample& s) { return s.energy.contact; }},
-      {"total_j", "J/rad", [](const HistorySample& s) { return s.energy.total(); }},
-      {"momentum_z", "kg*m/s/rad", [](const HistorySample& s) { return s.momentum_z; }},
+      {"kinetic_j", "J", [](const HistorySample& s) { return s.energy.kinetic; }},
+      {"internal_j", "J", [](const HistorySample& s) { return s.energy.internal; }},
+      {"hourglass_j", "J", [](const HistorySample& s) { return s.energy.hourglass; }},
+      {"contact_j", "J", [](const HistorySample& s) { return s.energy.contact; }},
+      {"total_j", "J", [](const HistorySample& s) { return s.energy.total(); }},
+      {"momentum_z", "kg*m/s", [](const HistorySample& s) { return s.momentum_z; }},
   };
 
   SilenceHdf5Errors quiet;

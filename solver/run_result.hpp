@@ -6,7 +6,7 @@
 
 namespace hvi {
 
-// Energy ledger (J per radian of the axisymmetric model; multiply by 2 pi for the full body).
+// Energy ledger in joules of the full body of revolution (the solver sums per radian, x 2 pi).
 struct EnergyLedger {
   double kinetic = 0;
   double internal = 0;    // EOS + deviatoric (elastic and plastic) + bulk-viscosity work
@@ -19,7 +19,7 @@ struct HistorySample {
   double time = 0;
   double dt = 0;
   EnergyLedger energy;
-  double momentum_z = 0;  // axial momentum, true ring masses (kg m/s per radian)
+  double momentum_z = 0;  // axial momentum of the full body, true ring masses (kg m/s)
 };
 
 struct Measurements {

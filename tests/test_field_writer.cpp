@@ -241,7 +241,7 @@ TEST_F(FieldWriterTest, ReadsBackExactly) {
   EXPECT_EQ(read_string_attribute(file.id, "/snapshots/000/velocity", "units"), "m/s");
   EXPECT_EQ(read_string_attribute(file.id, "/snapshots/000/pressure_pa", "units"), "Pa");
   EXPECT_EQ(read_string_attribute(file.id, "/history/time_s", "units"), "s");
-  EXPECT_EQ(read_string_attribute(file.id, "/history/kinetic_j", "units"), "J/rad");
+  EXPECT_EQ(read_string_attribute(file.id, "/history/kinetic_j", "units"), "J");
 }
 
 TEST_F(FieldWriterTest, XdmfSidecarPointsAtTheFile) {
