@@ -164,6 +164,9 @@ SolverSpec read_solver(ObjectReader r) {
   s.hourglass_coefficient = r.number("hourglass_coefficient", s.hourglass_coefficient, ge_le(0, 1));
   s.contact_penalty = r.number("contact_penalty", s.contact_penalty, gt_le(0, 4));
   s.contact_closing_fraction = r.number("contact_closing_fraction", s.contact_closing_fraction, gt_le(0, 1));
+  s.failure = r.boolean("failure", s.failure);
+  s.friction = r.number("friction", s.friction, ge_le(0, 1));
+  s.particle_damping = r.number("particle_damping", s.particle_damping, ge_le(0, 1));
   s.energy_error_limit = r.number("energy_error_limit", s.energy_error_limit, gt_le(0, 1));
   s.dt_collapse_ratio = r.number("dt_collapse_ratio", s.dt_collapse_ratio, gt_lt(0, 1));
   s.max_steps = r.integer("max_steps", s.max_steps, 1, 1'000'000'000'000L);
@@ -276,6 +279,7 @@ Scene scene_from_json(const json& root, const std::string& default_name) {
 
   ObjectReader output = r.section("output");
   scene.output.hdf5 = output.boolean("hdf5", scene.output.hdf5);
+  scene.output.pictures = output.boolean("pictures", scene.output.pictures);
   output.finish();
 
   r.finish();

@@ -31,9 +31,14 @@ struct NodeStore {
   }
 };
 
+// How an element failed (SPEC §1: whichever criterion comes first).
+enum class FailureMode : std::uint8_t { none = 0, cockcroft_latham = 1, temperature = 2 };
+
 struct ElementStore {
   std::vector<std::array<int, 4>> nodes;
   std::vector<int> part;
+  std::vector<std::uint8_t> alive;     // 0 once converted to a particle
+  std::vector<double> damage;          // Cockcroft–Latham omega
   // deviatoric stress, pressure, viscosity
   std::vector<double> s_rr, s_zz, s_tt, s_rz;
   std::vector<double> pressure, viscosity;
@@ -48,10 +53,27 @@ struct ElementStore {
   void resize(int n) {
     nodes.assign(n, {0, 0, 0, 0});
     part.assign(n, 0);
-    for (auto* v : {&s_rr, &s_zz, &s_tt, &s_rz, &pressure, &viscosity, &energy, &plastic_strain, &temperature,
+    alive.assign(n, 1);
+    for (auto* v : {&damage, &s_rr, &s_zz, &s_tt, &s_rz, &pressure, &viscosity, &energy, &plastic_strain, &temperature,
                     &mass, &volume0, &volume, &sound_speed})
       v->assign(n, 0.0);
   }
 };
 
+// Discrete particles made from failed elements (SPEC §1). Axisymmetric: each is a ring about the
+// axis; mass per radian, like the nodes. They interact only through contact.
+struct ParticleStore {
+  std::vector<double> r, z, vr, vz, fr, fz;
+  std::vector<double> mass;        // per radian (the element's full ring mass / 2 pi)
+  std::vector<double> radius;      // contact radius of the ring's cross-section
+  std::vector<double> energy;      // internal energy carried from the element (J per radian)
+  std::vector<double> temperature;
+  std::vector<int> part;           // origin part
+  std::vector<FailureMode> mode;   // how its element failed
+  std::vector<int> element;        // the element it came from
+
+  int size() const { return static_cast<int>(r.size()); }
+};
+
 }  // namespace hvi
+
