@@ -12,6 +12,7 @@
 #include "run_result_json.hpp"
 #include "scene_io.hpp"
 #include "solver.hpp"
+#include "validate.hpp"
 
 namespace {
 
@@ -24,6 +25,7 @@ const char* const usage =
     "       hvi campaign CAMPAIGN.json [--db FILE] [--jobs N] [--set key.path=value ...]\n"
     "       hvi ble [--db FILE] [--campaign ID] [--json]\n"
     "       hvi serve [--db FILE] [--host 127.0.0.1] [--port 8080] [--workers N]\n"
+    "       hvi validate piekutowski [--jobs N] [--out DIR] [--set key.path=value ...] [--json]\n"
     "       hvi --version | help\n"
     "\n"
     "run: simulate one scene (docs/scene-format.md). --set overrides a field of the scene file by its\n"
@@ -185,12 +187,12 @@ int main(int argc, char** argv) {
     return exit_ok;
   }
   if (command == "help" || command == "--help" || command == "-h") {
-    std::cout << usage;
+    std::cout << usage << "\n" << hvi::cli::validate_help;
     return exit_ok;
   }
   if (command == "run") return command_run({args.begin() + 1, args.end()});
-  if (command == "campaign" || command == "ble" || command == "serve" || command == "validate" ||
-      command == "study") {
+  if (command == "validate") return hvi::cli::command_validate({args.begin() + 1, args.end()});
+  if (command == "campaign" || command == "ble" || command == "serve" || command == "study") {
     std::cerr << "hvi: " << command << ": not implemented yet\n";
     return exit_bad_input;
   }

@@ -100,7 +100,7 @@ bool is_plain_name(std::string_view name) {
 // Names the writer itself uses in a snapshot group or in the XDMF attribute list.
 bool is_reserved_name(std::string_view name) {
   return name == "coordinates" || name == "velocity" || name == "velocity_r" ||
-         name == "velocity_z" || name == "alive" || name == "part";
+         name == "velocity_z" || name == "alive" || name == "part" || name == "particles";
 }
 
 std::string xml_escape(std::string_view text) {
@@ -157,6 +157,7 @@ struct FieldWriter::Impl {
     double time = 0;
     bool has_alive = false;
     std::vector<std::string> fields;
+    int particles = 0;
   };
 
   fs::path h5_path, xdmf_path, h5_tmp, xdmf_tmp;
@@ -165,6 +166,7 @@ struct FieldWriter::Impl {
   int num_nodes = -1;             // fixed by the first snapshot
   std::vector<int> connectivity;  // written once to /mesh, checked unchanged after
   std::vector<SnapshotRecord> snapshots;
+  int max_particles = 0;          // length of /mesh/particle_vertices, written on close
   bool history_written = false;
   bool closed = false;
 
@@ -247,6 +249,7 @@ struct FieldWriter::Impl {
     if (units != nullptr) write_string_attribute(dset.get(), "units", units, where);
   }
 
+  void write_particles(hid_t snapshot, const std::string& where, const SnapshotView& view) const;
   void write_xdmf() const;
 };
 
@@ -311,6 +314,22 @@ void FieldWriter::write_snapshot(const SnapshotView& view) {
     }
   }
 
+  if (view.num_particles < 0) w.fail(where + ": negative particle count");
+  if (view.num_particles > 0) {
+    const std::pair<const void*, const char*> arrays[] = {
+        {view.particle_r, "particle_r"},         {view.particle_z, "particle_z"},
+        {view.particle_vr, "particle_vr"},       {view.particle_vz, "particle_vz"},
+        {view.particle_radius, "particle_radius"}, {view.particle_mass, "particle_mass"},
+        {view.particle_part, "particle_part"},   {view.particle_mode, "particle_mode"},
+        {view.particle_temperature, "particle_temperature"},
+    };
+    for (const auto& [data, name] : arrays) {
+      if (data == nullptr) {
+        w.fail(where + ": " + std::to_string(view.num_particles) + " particles but no " + name);
+      }
+    }
+  }
+
   const std::size_t n_conn = std::size_t(w.num_elems) * 4;
   SilenceHdf5Errors quiet;
   if (w.snapshots.empty()) {
@@ -370,7 +389,46 @@ void FieldWriter::write_snapshot(const SnapshotView& view) {
                     units_from_name(field.name));
     record.fields.push_back(field.name);
   }
+  w.write_particles(group.get(), where, view);
+  record.particles = view.num_particles;
+  w.max_particles = std::max(w.max_particles, view.num_particles);
   w.snapshots.push_back(std::move(record));
+}
+
+// Always a particles group, empty before anything has failed, so a reader can index
+// /snapshots/<k>/particles/coordinates in every snapshot without testing for it.
+void FieldWriter::Impl::write_particles(hid_t snapshot, const std::string& where,
+                                        const SnapshotView& view) const {
+  const std::string at = where + "/particles";
+  Handle group = create_group(snapshot, "particles");
+  const hsize_t n = hsize_t(view.num_particles);
+  std::vector<double> pairs(2 * n);
+  for (hsize_t i = 0; i < n; ++i) {
+    pairs[2 * i] = view.particle_r[i];
+    pairs[2 * i + 1] = view.particle_z[i];
+  }
+  write_dataset(group.get(), "coordinates", at + "/coordinates", {n, 2}, false, pairs.data(), "m");
+  for (hsize_t i = 0; i < n; ++i) {
+    pairs[2 * i] = view.particle_vr[i];
+    pairs[2 * i + 1] = view.particle_vz[i];
+  }
+  write_dataset(group.get(), "velocity", at + "/velocity", {n, 2}, false, pairs.data(), "m/s");
+  write_dataset(group.get(), "radius", at + "/radius", {n}, false, view.particle_radius, "m");
+  write_dataset(group.get(), "mass", at + "/mass", {n}, false, view.particle_mass, "kg/rad");
+  write_dataset(group.get(), "part", at + "/part", {n}, true, view.particle_part, nullptr);
+  write_dataset(group.get(), "failure_mode", at + "/failure_mode", {n}, true, view.particle_mode,
+                nullptr);
+  write_dataset(group.get(), "temperature_k", at + "/temperature_k", {n}, false,
+                view.particle_temperature, "K");
+  Handle mode(check(H5Dopen2(group.get(), "failure_mode", H5P_DEFAULT),
+                    "cannot open " + at + "/failure_mode"),
+              H5Dclose);
+  write_string_attribute(mode.get(), "meaning", "0 none, 1 cockcroft_latham, 2 temperature",
+                         at + "/failure_mode");
+  Handle mass(check(H5Dopen2(group.get(), "mass", H5P_DEFAULT), "cannot open " + at + "/mass"),
+              H5Dclose);
+  write_string_attribute(mass.get(), "meaning", "ring mass per radian (full ring: 2 pi x mass)",
+                         at + "/mass");
 }
 
 void FieldWriter::write_history(const std::vector<HistorySample>& history) {
@@ -406,59 +464,91 @@ void FieldWriter::write_history(const std::vector<HistorySample>& history) {
   }
 }
 
-// XDMF 3 temporal collection, one Uniform grid per snapshot, all heavy data in the .h5
-// (referenced by its bare file name: the sidecar sits next to it). ParaView reads an XDMF
-// "Vector" only with 3 components, and our velocity is (nodes x 2); rather than pad the HDF5
-// data with zeros, each component is exposed as a Scalar through a HyperSlab of the velocity
-// column (velocity_r, velocity_z), which both ParaView readers (Xdmf and Xdmf3) support.
-// Geometry XY is read with z = 0 padding, so r is X and z is Y on screen.
+// XDMF 3 temporal collection of spatial collections: per snapshot the Uniform grid "mesh" and,
+// when there are particles, the Uniform grid "particles"; all heavy data in the .h5 (referenced
+// by its bare file name: the sidecar sits next to it). Geometry XY is read with z = 0 padding, so
+// r is X and z is Y on screen. Velocities are (n x 2) Vector attributes: ParaView 5.11's Xdmf3
+// readers keep them as 2 components, its XDMF (Xdmf2) reader pads them to 3 and makes them the
+// active vectors. (Not a HyperSlab per component: the Xdmf3 readers skip a HyperSlab attribute
+// as of unknown type.) The particles' Polyvertex topology names its vertices explicitly, as a
+// HyperSlab of the first n of /mesh/particle_vertices (topology is read before its type is
+// looked at, so the HyperSlab is fine there): the Xdmf3 readers count cells from the
+// connectivity data and would see none without it.
 void FieldWriter::Impl::write_xdmf() const {
   const std::string h5_name = xml_escape(h5_path.filename().string());
   const std::string elems = std::to_string(num_elems);
   const std::string nodes = std::to_string(num_nodes);
   std::ostringstream x;
+
+  auto hdf_item = [&](const std::string& dims, bool integer, const std::string& path,
+                      const char* indent) {
+    x << indent << "<DataItem Dimensions=\"" << dims << "\" NumberType=\""
+      << (integer ? "Int\" Precision=\"4" : "Float\" Precision=\"8") << "\" Format=\"HDF\">"
+      << h5_name << ":" << path << "</DataItem>\n";
+  };
+  auto vector_attribute = [&](const char* name, const std::string& n, const std::string& path) {
+    x << "          <Attribute Name=\"" << name << "\" AttributeType=\"Vector\" Center=\"Node\">\n";
+    hdf_item(n + " 2", false, path, "            ");
+    x << "          </Attribute>\n";
+  };
+  auto scalar_attribute = [&](const std::string& name, const char* center, const std::string& n,
+                              bool integer, const std::string& path) {
+    x << "          <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\""
+      << center << "\">\n";
+    hdf_item(n, integer, path, "            ");
+    x << "          </Attribute>\n";
+  };
+
   x << "<?xml version=\"1.0\" ?>\n"
     << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
     << "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
     << "  <Domain>\n"
     << "    <Grid Name=\"hvi\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const SnapshotRecord& s : snapshots) {
-    const std::string at = h5_name + ":/snapshots/" + s.group + "/";
-    x << "      <Grid Name=\"snapshot_" << s.group << "\" GridType=\"Uniform\">\n"
-      << "        <Time Value=\"" << exact_decimal(s.time) << "\"/>\n"
-      << "        <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"" << elems << "\">\n"
-      << "          <DataItem Dimensions=\"" << elems
-      << " 4\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">" << h5_name
-      << ":/mesh/connectivity</DataItem>\n"
-      << "        </Topology>\n"
-      << "        <Geometry GeometryType=\"XY\">\n"
-      << "          <DataItem Dimensions=\"" << nodes
-      << " 2\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << at
-      << "coordinates</DataItem>\n"
-      << "        </Geometry>\n";
-    const char* components[] = {"velocity_r", "velocity_z"};
-    for (int c = 0; c < 2; ++c) {
-      x << "        <Attribute Name=\"" << components[c]
-        << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-        << "          <DataItem ItemType=\"HyperSlab\" Dimensions=\"" << nodes << " 1\">\n"
-        << "            <DataItem Dimensions=\"3 2\" NumberType=\"Int\" Format=\"XML\">0 " << c
-        << " 1 1 " << nodes << " 1</DataItem>\n"
-        << "            <DataItem Dimensions=\"" << nodes
-        << " 2\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << at
-        << "velocity</DataItem>\n"
-        << "          </DataItem>\n"
-        << "        </Attribute>\n";
+    const std::string at = "/snapshots/" + s.group + "/";
+    x << "      <Grid Name=\"snapshot_" << s.group
+      << "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
+      << "        <Time Value=\"" << exact_decimal(s.time) << "\"/>\n";
+
+    x << "        <Grid Name=\"mesh\" GridType=\"Uniform\">\n"
+      << "          <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"" << elems << "\">\n";
+    hdf_item(elems + " 4", true, "/mesh/connectivity", "            ");
+    x << "          </Topology>\n"
+      << "          <Geometry GeometryType=\"XY\">\n";
+    hdf_item(nodes + " 2", false, at + "coordinates", "            ");
+    x << "          </Geometry>\n";
+    vector_attribute("velocity", nodes, at + "velocity");
+    scalar_attribute("part", "Cell", elems, true, "/mesh/part");
+    if (s.has_alive) scalar_attribute("alive", "Cell", elems, true, at + "alive");
+    for (const std::string& field : s.fields) {
+      scalar_attribute(field, "Cell", elems, false, at + field);
     }
-    auto cell_attribute = [&](const std::string& name, const std::string& path, bool integer) {
-      x << "        <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
-        << "          <DataItem Dimensions=\"" << elems << "\" NumberType=\""
-        << (integer ? "Int\" Precision=\"4" : "Float\" Precision=\"8") << "\" Format=\"HDF\">"
-        << path << "</DataItem>\n"
-        << "        </Attribute>\n";
-    };
-    cell_attribute("part", h5_name + ":/mesh/part", true);
-    if (s.has_alive) cell_attribute("alive", at + "alive", true);
-    for (const std::string& field : s.fields) cell_attribute(field, at + field, false);
+    x << "        </Grid>\n";
+
+    if (s.particles > 0) {  // no particle grid of zero points: readers differ on empty grids
+      const std::string n = std::to_string(s.particles);
+      const std::string p = at + "particles/";
+      x << "        <Grid Name=\"particles\" GridType=\"Uniform\">\n"
+        << "          <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
+        << "\" NodesPerElement=\"1\">\n"
+        << "            <DataItem ItemType=\"HyperSlab\" Dimensions=\"" << n
+        << "\" NumberType=\"Int\" Precision=\"4\">\n"
+        << "              <DataItem Dimensions=\"3 1\" NumberType=\"Int\" Format=\"XML\">0 1 " << n
+        << "</DataItem>\n";
+      hdf_item(std::to_string(max_particles), true, "/mesh/particle_vertices", "              ");
+      x << "            </DataItem>\n"
+        << "          </Topology>\n"
+        << "          <Geometry GeometryType=\"XY\">\n";
+      hdf_item(n + " 2", false, p + "coordinates", "            ");
+      x << "          </Geometry>\n";
+      vector_attribute("velocity", n, p + "velocity");
+      scalar_attribute("radius", "Node", n, false, p + "radius");
+      scalar_attribute("mass", "Node", n, false, p + "mass");
+      scalar_attribute("part", "Node", n, true, p + "part");
+      scalar_attribute("failure_mode", "Node", n, true, p + "failure_mode");
+      scalar_attribute("temperature_k", "Node", n, false, p + "temperature_k");
+      x << "        </Grid>\n";
+    }
     x << "      </Grid>\n";
   }
   x << "    </Grid>\n"
@@ -478,6 +568,14 @@ void FieldWriter::close() {
   if (w.file < 0) w.fail("close() retried after a failed close()");
   {
     SilenceHdf5Errors quiet;
+    // The particle grids' shared connectivity, 0 .. n-1 for the largest n of any snapshot.
+    std::vector<int> vertices(std::size_t(w.max_particles));
+    for (int i = 0; i < w.max_particles; ++i) vertices[std::size_t(i)] = i;
+    {
+      Handle mesh(w.check(H5Gopen2(w.file, "mesh", H5P_DEFAULT), "cannot open /mesh"), H5Gclose);
+      w.write_dataset(mesh.get(), "particle_vertices", "/mesh/particle_vertices",
+                      {hsize_t(w.max_particles)}, true, vertices.data(), nullptr);
+    }
     const hid_t file = std::exchange(w.file, -1);
     const herr_t flushed = H5Fflush(file, H5F_SCOPE_GLOBAL);
     const herr_t closed = H5Fclose(file);

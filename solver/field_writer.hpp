@@ -6,8 +6,18 @@
 //   /snapshots/<k>/time           attribute, s
 //   /snapshots/<k>/coordinates    (nodes x 2: r, z)  m
 //   /snapshots/<k>/velocity       (nodes x 2)        m/s
+//   /snapshots/<k>/alive          (elements, int)    1 live, 0 converted to particles; may change per snapshot
 //   /snapshots/<k>/<element field> (elements)        e.g. pressure_pa, plastic_strain, temperature_k
+//   /snapshots/<k>/particles/     discrete particles (rings) at that time, n = their count then
+//                                 (0 before anything fails: the datasets are then 0 long):
+//       coordinates (n x 2: r, z) m, velocity (n x 2) m/s, radius (n) m, mass (n) kg/rad,
+//       part (n, int) origin part, failure_mode (n, int: 0 none, 1 Cockcroft-Latham,
+//       2 temperature), temperature_k (n) K
+//   /mesh/particle_vertices       (largest n, int)   0, 1, 2, ...: the XDMF Polyvertex connectivity
 //   /history/<column>             (samples)          time_s, dt_s, kinetic_j, internal_j, ...
+// XDMF: one temporal collection; per snapshot a spatial collection of the grid "mesh" (quads,
+// node and cell attributes) and, when the snapshot has particles, the grid "particles"
+// (Polyvertex, point attributes), so ParaView shows both as blocks of one dataset.
 // The file is written under a temporary name and renamed on close, so a crashed run leaves no
 // half-written file behind.
 #include <memory>
@@ -34,6 +44,18 @@ struct SnapshotView {
   const int* connectivity = nullptr;  // num_elems x 4
   const int* alive = nullptr;         // 1 for live elements (0 for removed ones), may be null
   std::vector<NamedField> element_fields;
+  // Particles (ParticleStore); all pointers may be null when num_particles is 0, and all are
+  // required otherwise. Mass per radian, as ParticleStore keeps it; mode is FailureMode as int.
+  int num_particles = 0;
+  const double* particle_r = nullptr;
+  const double* particle_z = nullptr;
+  const double* particle_vr = nullptr;
+  const double* particle_vz = nullptr;
+  const double* particle_radius = nullptr;
+  const double* particle_mass = nullptr;
+  const int* particle_part = nullptr;
+  const int* particle_mode = nullptr;
+  const double* particle_temperature = nullptr;
 };
 
 class FieldWriter {

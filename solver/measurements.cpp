@@ -1,18 +1,37 @@
 #include "measurements.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <vector>
 
 #include "simulation.hpp"
 
 namespace hvi {
 
 namespace {
+
 int find_part(const Scene& scene, const char* name) {
   for (std::size_t i = 0; i < scene.parts.size(); ++i)
     if (scene.parts[i].name == name) return static_cast<int>(i);
   return -1;
 }
+
+// Mass-weighted percentile of values (weights > 0): the smallest value below which `fraction` of
+// the weight lies.
+double weighted_percentile(std::vector<std::pair<double, double>> value_weight, double fraction) {
+  std::sort(value_weight.begin(), value_weight.end());
+  double total = 0;
+  for (const auto& [v, w] : value_weight) total += w;
+  double acc = 0;
+  for (const auto& [v, w] : value_weight) {
+    acc += w;
+    if (acc >= fraction * total) return v;
+  }
+  return value_weight.empty() ? 0.0 : value_weight.back().first;
+}
+
 }  // namespace
 
 Measurements measure(const Simulation& sim) {
@@ -20,23 +39,61 @@ Measurements measure(const Simulation& sim) {
   const Scene& scene = sim.scene();
   const NodeStore& nodes = sim.nodes();
   const ElementStore& elems = sim.elements();
+  const ParticleStore& particles = sim.particles();
   const int projectile = find_part(scene, "projectile");
   const int target = find_part(scene, "target");
   if (projectile >= 0) {
-    // Residual velocity: axial velocity of the projectile's centre of mass (true ring masses), as %
-    // of the impact speed, positive along the impact direction.
+    const PartSpec& p = scene.parts[projectile];
+    const double speed = std::hypot(p.velocity_r, p.velocity_z);
+    const double direction = p.velocity_z < 0 ? -1.0 : 1.0;
+    // Residual velocity: axial velocity of the centre of mass of all projectile material (nodes of
+    // remaining elements and particles, true ring masses), % of the impact speed, positive along
+    // the impact direction (SPEC §4).
     double mass = 0, momentum = 0;
     for (int n = 0; n < nodes.size(); ++n)
       if (nodes.part[n] == projectile) { mass += nodes.mass[n]; momentum += nodes.mass[n] * nodes.vz[n]; }
-    const PartSpec& p = scene.parts[projectile];
-    const double speed = std::hypot(p.velocity_r, p.velocity_z);
-    if (mass > 0 && speed > 0) m.residual_velocity_pct = 100.0 * (momentum / mass) * (p.velocity_z < 0 ? -1.0 : 1.0) / speed;
+    double particle_mass = 0;
+    for (int i = 0; i < particles.size(); ++i)
+      if (particles.part[i] == projectile) {
+        mass += particles.mass[i];
+        momentum += particles.mass[i] * particles.vz[i];
+        particle_mass += particles.mass[i];
+      }
+    if (mass > 0 && speed > 0) m.residual_velocity_pct = 100.0 * direction * (momentum / mass) / speed;
+
+    // Converted mass: % of the projectile's mass that became particles by a failure criterion or
+    // by folding, and % of that which failed by temperature.
+    double initial = 0;
+    for (int e = 0; e < elems.size(); ++e)
+      if (elems.part[e] == projectile) initial += elems.mass[e];
+    if (initial > 0) {
+      m.converted_pct = 100.0 * particle_mass / initial;
+      if (particle_mass > 0)
+        m.converted_by_temperature_pct = 100.0 * sim.converted_mass(projectile, FailureMode::temperature) / particle_mass;
+    }
+
+    // Debris-cloud diameter (docs/measurements.md): the projectile particles of the cloud's front
+    // slab, the 0.2 D of axial depth behind the foremost particle; diameter = twice the radius
+    // that contains 95% of their mass. Needs at least 10 particles in the slab.
+    if (particles.size() > 0) {
+      // advance: distance travelled along the impact direction (larger = further ahead)
+      double front = -std::numeric_limits<double>::max();
+      for (int i = 0; i < particles.size(); ++i)
+        if (particles.part[i] == projectile) front = std::max(front, direction * particles.z[i]);
+      std::vector<std::pair<double, double>> slab;
+      const double depth = 0.2 * p.diameter;
+      for (int i = 0; i < particles.size(); ++i)
+        if (particles.part[i] == projectile && direction * particles.z[i] >= front - depth)
+          slab.push_back({particles.r[i], particles.mass[i]});
+      if (slab.size() >= 10) m.cloud_diameter_mm = 2e3 * weighted_percentile(slab, 0.95);
+    }
   }
   if (target >= 0) {
-    // Hole diameter: twice the smallest radius reached by remaining target elements (their nodes).
+    // Hole diameter: twice the smallest radial distance from the axis to remaining target element
+    // material (nodes of live target elements), final state.
     double r_min = std::numeric_limits<double>::max();
     for (int e = 0; e < elems.size(); ++e)
-      if (elems.part[e] == target)
+      if (elems.part[e] == target && elems.alive[e])
         for (int n : elems.nodes[e]) r_min = std::min(r_min, nodes.r[n]);
     if (r_min < std::numeric_limits<double>::max()) m.hole_diameter_mm = 2e3 * r_min;
   }

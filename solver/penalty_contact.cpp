@@ -14,29 +14,43 @@ constexpr double kEndTolerance = 0.02;  // fraction of a segment length
 PenaltyContact::PenaltyContact(const NodeStore& nodes, const ElementStore& elems, int num_parts,
                                double penalty_scale)
     : surfaces_(num_parts), penalty_scale_(penalty_scale) {
-  // A boundary edge belongs to exactly one element; keep the element's (counter-clockwise)
-  // orientation so the outward normal is to the right of a -> b.
-  std::map<std::pair<int, int>, std::pair<int, std::array<int, 2>>> edges;
+  // Neighbour across each element edge (or -1), found once: the surfaces are then rebuilt from it
+  // in linear time whenever elements convert.
+  std::map<std::pair<int, int>, std::pair<int, int>> first_owner;  // edge -> (element, local edge)
+  edge_neighbor_.assign(elems.size(), {-1, -1, -1, -1});
   for (int e = 0; e < elems.size(); ++e) {
     for (int i = 0; i < 4; ++i) {
-      const int a = elems.nodes[e][i], b = elems.nodes[e][(i + 1) & 3];
-      auto key = std::minmax(a, b);
-      auto [it, inserted] = edges.try_emplace({key.first, key.second}, 0, std::array<int, 2>{a, b});
-      it->second.first++;
+      const auto key = std::minmax(elems.nodes[e][i], elems.nodes[e][(i + 1) & 3]);
+      auto [it, inserted] = first_owner.try_emplace({key.first, key.second}, e, i);
+      if (!inserted) {
+        edge_neighbor_[e][i] = it->second.first;
+        edge_neighbor_[it->second.first][it->second.second] = e;
+      }
     }
   }
-  const double axis_tol = 1e-12;
-  std::vector<char> on_surface(nodes.size(), 0);
-  for (const auto& [key, value] : edges) {
-    if (value.first != 1) continue;
-    const auto seg = value.second;
-    if (nodes.r[seg[0]] < axis_tol && nodes.r[seg[1]] < axis_tol) continue;  // symmetry axis
-    const int part = nodes.part[seg[0]];
-    surfaces_[part].segments.push_back(seg);
-    for (int n : seg) on_surface[n] = 1;
+  rebuild_surfaces(nodes, elems);
+}
+
+void PenaltyContact::rebuild_surfaces(const NodeStore& nodes, const ElementStore& elems) {
+  // A surface edge is an edge of a live element with no live element across it (eroding contact:
+  // faces exposed by conversion join the surface). The element's counter-clockwise orientation is
+  // kept, so the outward normal is to the right of a -> b. Edges on the symmetry axis are not
+  // contact faces.
+  for (auto& s : surfaces_) { s.segments.clear(); s.nodes.clear(); }
+  on_surface_.assign(nodes.size(), 0);
+  for (int e = 0; e < elems.size(); ++e) {
+    if (!elems.alive[e]) continue;
+    for (int i = 0; i < 4; ++i) {
+      const int nb = edge_neighbor_[e][i];
+      if (nb >= 0 && elems.alive[nb]) continue;
+      const int a = elems.nodes[e][i], b = elems.nodes[e][(i + 1) & 3];
+      if (nodes.r[a] == 0.0 && nodes.r[b] == 0.0) continue;
+      surfaces_[elems.part[e]].segments.push_back({a, b});
+      on_surface_[a] = on_surface_[b] = 1;
+    }
   }
   for (int n = 0; n < nodes.size(); ++n)
-    if (on_surface[n]) surfaces_[nodes.part[n]].nodes.push_back(n);
+    if (on_surface_[n]) surfaces_[nodes.part[n]].nodes.push_back(n);
 }
 
 PenaltyContact::Box PenaltyContact::bounding_box(const NodeStore& nodes, int part, double pad) const {
@@ -136,11 +150,30 @@ int PenaltyContact::contact_pair(NodeStore& nodes, int slave_part, int master_pa
     const double m_master = (1.0 - best_xi) * nodes.mass[a] + best_xi * nodes.mass[b];
     const double m_slave = nodes.mass[n];
     const double m_reduced = m_slave * m_master / (m_slave + m_master);
-    const double force = penalty_scale_ * m_reduced / (dt * dt) * (-best_gap);
+    const double wa = 1.0 - best_xi, wb = best_xi;
+    // Incremental penalty: the normal force grows by k times the penetration increment,
+    // F = max(0, F_prev + k (delta - delta_prev)). Work done on the spring is then exactly what it
+    // gives back, however k changes with the step (k = s m*/dt^2 stiffens as a shock shortens dt),
+    // and a node found already behind a face that did not exist before (exposed by conversion)
+    // starts from zero force instead of releasing energy nobody stored (NUMERICS.md: ramp new
+    // faces in). At first touch the increment is the node's own closing motion over the step.
+    const double penetration = -best_gap;
+    double increment = penetration - last_penetration_[n];
+    const int face = static_cast<int>(segs.size() > 0 ? best : -1) + (master_part << 24);
+    if (!touching_prev_[n] || face_[n] != face) {  // a new contact, or it slid onto another face
+      const double vn = (nodes.vr[n] - wa * nodes.vr[a] - wb * nodes.vr[b]) * best_nr +
+                        (nodes.vz[n] - wa * nodes.vz[a] - wb * nodes.vz[b]) * best_nz;
+      increment = std::min(penetration, std::max(0.0, -vn) * dt);
+      normal_force_[n] = 0.0;
+    }
+    touching_[n] = 1;
+    face_[n] = face;
+    last_penetration_[n] = penetration;
+    const double force = std::max(0.0, normal_force_[n] + penalty_scale_ * m_reduced / (dt * dt) * increment);
+    normal_force_[n] = force;
     const double f_r = force * best_nr, f_z = force * best_nz;
     nodes.fr[n] += f_r; nodes.fz[n] += f_z;
     nodes.fr_contact[n] += f_r; nodes.fz_contact[n] += f_z;
-    const double wa = 1.0 - best_xi, wb = best_xi;
     nodes.fr[a] -= wa * f_r; nodes.fz[a] -= wa * f_z;
     nodes.fr[b] -= wb * f_r; nodes.fz[b] -= wb * f_z;
     nodes.fr_contact[a] -= wa * f_r; nodes.fz_contact[a] -= wa * f_z;
@@ -153,6 +186,15 @@ int PenaltyContact::contact_pair(NodeStore& nodes, int slave_part, int master_pa
 int PenaltyContact::apply(NodeStore& nodes, double dt) {
   for (const auto& s : surfaces_)
     for (int n : s.nodes) { nodes.fr_contact[n] = 0; nodes.fz_contact[n] = 0; }
+  if (touching_.size() != static_cast<std::size_t>(nodes.size())) {
+    touching_.assign(nodes.size(), 0);
+    normal_force_.assign(nodes.size(), 0.0);
+    last_penetration_.assign(nodes.size(), 0.0);
+    face_.assign(nodes.size(), -1);
+  }
+  touching_prev_.swap(touching_);
+  touching_.assign(nodes.size(), 0);
+  if (touching_prev_.size() != touching_.size()) touching_prev_.assign(nodes.size(), 0);
   const int parts = static_cast<int>(surfaces_.size());
   std::vector<Box>& boxes = scratch_boxes_;
   boxes.resize(parts);

@@ -1,11 +1,10 @@
 #pragma once
 // Node-to-surface penalty contact between solid parts (SPEC §1), two-way: every surface node of
 // one part is checked against the boundary segments of every other part it may touch.
-// Force per radian on a penetrating node: F = k delta n, k = s m* / dt^2 (LS-DYNA SOFT=1-like
-// soft constraint; m* the reduced mass of node and segment point), so the contact oscillator has
-// omega dt = sqrt(s) whatever the masses. The current dt is used: with a fixed reference step, a
-// shock that shortens the step (2 km/s flyer plate) softened the contact until nodes passed the
-// accepted depth and went through.
+// Force per radian on a penetrating node, incremental: F = max(0, F_prev + k d(delta)) along the
+// face normal, k = s m* / dt^2 (LS-DYNA SOFT=1-like soft constraint; m* the reduced mass of node
+// and face point), so the contact oscillator has omega dt = sqrt(s) whatever the masses, and the
+// incremental form keeps the spring's energy exact while k follows dt.
 // The equal and opposite force goes to the segment's two nodes by their linear shape functions,
 // so momentum is conserved exactly.
 #include <array>
@@ -32,7 +31,11 @@ class PenaltyContact {
   // of a surface it may touch in one step (SPEC §9: closing speed exceeds the wave speed).
   double time_step_limit(const NodeStore& nodes, double fraction) const;
 
+  // Called after elements convert: faces newly exposed become contact faces.
+  void rebuild_surfaces(const NodeStore& nodes, const ElementStore& elems);
+
   const ContactSurface& surface(int part) const { return surfaces_[part]; }
+  int num_parts() const { return static_cast<int>(surfaces_.size()); }
 
  private:
   struct Box { double r0, r1, z0, z1; };
@@ -41,6 +44,12 @@ class PenaltyContact {
   int contact_pair(NodeStore& nodes, int slave_part, int master_part, double dt);
 
   std::vector<ContactSurface> surfaces_;
+  std::vector<std::array<int, 4>> edge_neighbor_;
+  std::vector<char> on_surface_;
+  // per slave node: in contact this step / last step, its normal force and penetration
+  std::vector<std::uint8_t> touching_, touching_prev_;
+  std::vector<double> normal_force_, last_penetration_;
+  std::vector<int> face_;  // (master part << 24) + face index it touched
   double penalty_scale_;
   // bucket grid over the master surface being searched (rebuilt per part per step, no allocation
   // once warm): cells of size cell_, segments binned by their padded bounding box (CSR layout)

@@ -11,8 +11,9 @@ struct EnergyLedger {
   double kinetic = 0;
   double internal = 0;    // EOS + deviatoric (elastic and plastic) + bulk-viscosity work
   double hourglass = 0;   // work dissipated by hourglass control
-  double contact = 0;     // work absorbed by contact forces (penalty springs)
-  double total() const { return kinetic + internal + hourglass + contact; }
+  double contact = 0;     // work absorbed by contact forces (penalty springs, particle contact)
+  double eroded = 0;      // kinetic energy lost when failed elements became particles
+  double total() const { return kinetic + internal + hourglass + contact + eroded; }
 };
 
 struct HistorySample {
@@ -41,6 +42,8 @@ struct RunResult {
   int elements = 0;
   int nodes = 0;
   int particles = 0;
+  int converted_elements = 0;
+  int converted_by_distortion = 0;  // elements converted because they folded, not by a failure criterion
   EnergyLedger initial_energy, final_energy;
   double energy_error = 0;     // |E_total - E_total(0)| / E_total(0)
   double momentum_error = 0;   // |P_z - P_z(0)| / |P_z(0)| (external reactions excluded: see solver)

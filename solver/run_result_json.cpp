@@ -18,6 +18,7 @@ json ledger(const EnergyLedger& e) {
           {"internal_j", finite_or_null(e.internal)},
           {"hourglass_j", finite_or_null(e.hourglass)},
           {"contact_j", finite_or_null(e.contact)},
+          {"eroded_j", finite_or_null(e.eroded)},
           {"total_j", finite_or_null(e.total())}};
 }
 
@@ -41,6 +42,8 @@ json to_json(const RunResult& result) {
   j["wall_s"] = finite_or_null(result.wall_s);
 
   j["nodes"] = result.nodes;
+  j["converted_elements"] = result.converted_elements;
+  j["converted_by_distortion"] = result.converted_by_distortion;
   j["time_us"] = finite_or_null(result.time * 1e6);
   j["final_dt_ns"] = finite_or_null(result.final_dt * 1e9);
   j["min_dt_ns"] = finite_or_null(result.min_dt * 1e9);

@@ -36,6 +36,8 @@ Simulation::Simulation(const Scene& scene, const RunOptions& options) : scene_(s
     m.strength = StrengthModel::from(part.material, part.strength);
     m.density0 = part.material.density;
     m.shear_modulus = part.material.shear_modulus();
+    m.cockcroft_latham_wc = part.material.cockcroft_latham_wc;
+    m.critical_temperature = part.material.critical_temperature;
     models_.push_back(m);
   }
   initialise();
@@ -88,8 +90,18 @@ void Simulation::initialise() {
     const double k0 = eos_bulk_stiffness(m.eos, 0.0, 0.0, 0.0);
     elems_.sound_speed[e] = std::sqrt((k0 + 4.0 / 3.0 * m.shear_modulus) / m.density0);
   }
+  node_live_elems_.assign(nn, 0);
+  for (int e = 0; e < ne; ++e)
+    for (int n : elems_.nodes[e]) node_live_elems_[n]++;
+  converted_by_part_.assign(scene_.parts.size(), {0.0, 0.0, 0.0});
   contact_ = std::make_unique<PenaltyContact>(nodes_, elems_, static_cast<int>(scene_.parts.size()),
                                               scene_.solver.contact_penalty);
+  ParticleContactParams pc;
+  pc.penalty_scale = scene_.solver.contact_penalty;
+  pc.friction = scene_.solver.friction;
+  pc.damping_ratio = scene_.solver.particle_damping;
+  pc.closing_fraction = scene_.solver.contact_closing_fraction;
+  particle_contact_ = std::make_unique<ParticleContact>(pc);
   result_.elements = ne;
   result_.nodes = nn;
 }
@@ -107,6 +119,7 @@ void Simulation::calc_forces_for_elems() {
   const double* vz = nodes_.vz.data();
   static const double h[4] = {1.0, -1.0, 1.0, -1.0};
   for (int e = 0; e < ne; ++e) {
+    if (!elems_.alive[e]) continue;
     const auto& nd = elems_.nodes[e];
     double r[4], z[4];
     for (int i = 0; i < 4; ++i) { r[i] = xr[nd[i]]; z[i] = xz[nd[i]]; }
@@ -138,13 +151,19 @@ void Simulation::calc_forces_for_elems() {
   }
 }
 
-void Simulation::calc_contact_forces(double dt) { contact_->apply(nodes_, dt); }
+void Simulation::calc_contact_forces(double dt) {
+  contact_->apply(nodes_, dt);
+  // After the solid contact, which zeroes the nodes' contact records. Particle stiffness uses the
+  // first step: a step shortened by a fast particle must not stiffen every particle contact.
+  particle_contact_->apply(particles_, nodes_, *contact_, dt, std::max(dt, dt_first_));
+}
 
 // --- Phase 2: accelerations, constraints, velocities to n+1/2, positions to n+1, ledger ---
 void Simulation::advance_nodes(double dt) {
   const int nn = nodes_.size();
   double ke = 0, pz = 0, whg = 0, wc = 0;
   for (int n = 0; n < nn; ++n) {
+    if (!(nodes_.mass[n] > 0.0)) continue;  // no live element left around it
     const double inv_m = 1.0 / nodes_.mass[n];
     double vr = nodes_.vr[n] + dt * nodes_.fr[n] * inv_m;
     double vz = nodes_.vz[n] + dt * nodes_.fz[n] * inv_m;
@@ -172,6 +191,105 @@ void Simulation::advance_nodes(double dt) {
   contact_work_ += wc * dt;
 }
 
+void Simulation::advance_particles(double dt) {
+  // Particles move ballistically between contacts (leapfrog, like the nodes). A ring that reaches
+  // the axis passes through it as its mirror image: r -> -r, v_r -> -v_r.
+  double ke = 0, pz = 0, wc = 0;
+  ParticleStore& P = particles_;
+  for (int i = 0; i < P.size(); ++i) {
+    const double inv_m = 1.0 / P.mass[i];
+    const double vr = P.vr[i] + dt * P.fr[i] * inv_m;
+    const double vz = P.vz[i] + dt * P.fz[i] * inv_m;
+    wc -= P.fr[i] * 0.5 * (vr + P.vr[i]) + P.fz[i] * 0.5 * (vz + P.vz[i]);
+    P.vr[i] = vr;
+    P.vz[i] = vz;
+    P.r[i] += dt * vr;
+    P.z[i] += dt * vz;
+    if (P.r[i] < 0.0) { P.r[i] = -P.r[i]; P.vr[i] = -P.vr[i]; }
+    ke += P.mass[i] * (vr * vr + vz * vz);
+    pz += P.mass[i] * vz;
+    P.fr[i] = P.fz[i] = 0.0;
+  }
+  kinetic_ += 0.5 * ke;
+  momentum_z_ += pz;
+  contact_work_ += wc * dt;
+  particle_contact_work_ += wc * dt;
+}
+
+void Simulation::convert_failed_elems() {
+  if (failed_.empty()) return;
+  ParticleStore& P = particles_;
+  for (std::size_t k = 0; k < failed_.size(); ++k) {
+    const int e = failed_[k];
+    if (!elems_.alive[e]) continue;
+    const auto& nd = elems_.nodes[e];
+    const double m = elems_.mass[e];
+    const double share = 0.25 * m;  // each node's share of the element's ring mass (initialise())
+    // The particle takes the element's share of each node's momentum: its velocity is the mean of
+    // the four node velocities, and momentum is conserved exactly. The kinetic energy the shares
+    // had beyond that of the mean velocity is booked as "eroded" (SPEC §1 energy ledger).
+    double vr = 0, vz = 0, ke_shares = 0, rc = 0, zc = 0;
+    double r[4], z[4];
+    for (int i = 0; i < 4; ++i) {
+      const int n = nd[i];
+      vr += 0.25 * nodes_.vr[n];
+      vz += 0.25 * nodes_.vz[n];
+      ke_shares += 0.5 * share * (nodes_.vr[n] * nodes_.vr[n] + nodes_.vz[n] * nodes_.vz[n]);
+      r[i] = nodes_.r[n];
+      z[i] = nodes_.z[n];
+      zc += 0.25 * z[i];
+    }
+    const QuadGeometry g = quad_geometry(r, z);
+    rc = g.area > 0 && g.volume > 0 ? g.volume / g.area : 0.25 * (r[0] + r[1] + r[2] + r[3]);
+    const double ke_particle = 0.5 * m * (vr * vr + vz * vz);
+    eroded_ += ke_shares - ke_particle;
+    kinetic_ += ke_particle - ke_shares;
+    internal_end_of_step_ -= elems_.energy[e];
+    internal_ -= elems_.energy[e];
+    particle_energy_ += elems_.energy[e];
+
+    P.r.push_back(rc);
+    P.z.push_back(zc);
+    P.vr.push_back(vr);
+    P.vz.push_back(vz);
+    P.fr.push_back(0.0);
+    P.fz.push_back(0.0);
+    P.mass.push_back(m);
+    // Nominal contact radius: half the cell's equivalent size sqrt(A), the largest disc that fits
+    // the cell it came from. It starts at zero ("to be fitted"): the particle contact fits it to
+    // the free space around it and lets it grow back to nominal (particle_contact.hpp).
+    const double area = g.area > 0 ? g.area : elems_.volume0[e] / std::max(rc, 1e-12);
+    P.nominal_radius.push_back(0.5 * std::sqrt(area));
+    P.radius.push_back(0.0);
+    P.energy.push_back(elems_.energy[e]);
+    P.temperature.push_back(elems_.temperature[e]);
+    P.part.push_back(elems_.part[e]);
+    P.mode.push_back(failed_mode_[k]);
+    P.element.push_back(e);
+
+    elems_.alive[e] = 0;
+    particle_contact_->note_new_faces(rc, zc, 2.0 * std::sqrt(area));
+    converted_by_part_[elems_.part[e]][static_cast<int>(failed_mode_[k])] += m;
+    ++result_.converted_elements;
+    if (failed_mode_[k] == FailureMode::none) ++result_.converted_by_distortion;
+    for (int n : nd) {
+      nodes_.mass[n] -= share;
+      if (--node_live_elems_[n] == 0) {
+        // A node with no element left carries nothing: its momentum went to the particles.
+        nodes_.mass[n] = 0.0;
+        nodes_.vr[n] = nodes_.vz[n] = 0.0;
+      }
+    }
+  }
+  failed_.clear();
+  failed_mode_.clear();
+  contact_->rebuild_surfaces(nodes_, elems_);
+}
+
+double Simulation::converted_mass(int part, FailureMode mode) const {
+  return converted_by_part_[part][static_cast<int>(mode)];
+}
+
 // --- Phase 3: element rates on the half-step geometry, stress, EOS, energy, stable step ---
 double Simulation::update_elems(double dt) {
   const int ne = elems_.size();
@@ -181,7 +299,9 @@ double Simulation::update_elems(double dt) {
   const double* vz = nodes_.vz.data();
   double dt_min = std::numeric_limits<double>::max();
   double internal = 0;
+  const bool failure = scene_.solver.failure;
   for (int e = 0; e < ne; ++e) {
+    if (!elems_.alive[e]) continue;
     const auto& nd = elems_.nodes[e];
     const PartModel& model = models_[elems_.part[e]];
     double r[4], z[4], rh[4], zh[4], ur[4], uz[4];
@@ -193,6 +313,14 @@ double Simulation::update_elems(double dt) {
     const QuadGeometry gh = quad_geometry(rh, zh);
     const QuadGeometry gn = quad_geometry(r, z);
     if (!(gn.area > 0.0 && gn.volume > 0.0) || !quad_is_convex(r, z)) {
+      if (failure) {
+        // A folded element cannot be integrated: it leaves the mesh as a particle with the state
+        // it had (issue 6: conversion rather than a crash), counted apart from real failures.
+        failed_.push_back(e);
+        failed_mode_.push_back(FailureMode::none);
+        internal += elems_.energy[e];
+        continue;
+      }
       failure_ = "element " + std::to_string(e) + " of part '" + scene_.parts[elems_.part[e]].name +
                  "' inverted (a corner folded)" + format(" at r = %.3f mm, z = %.3f mm", 250.0 * (r[0] + r[1] + r[2] + r[3]),
                                        250.0 * (z[0] + z[1] + z[2] + z[3]));
@@ -229,6 +357,7 @@ double Simulation::update_elems(double dt) {
     DeviatoricState st{elems_.s_rr[e], elems_.s_zz[e], elems_.s_tt[e], elems_.s_rz[e], elems_.plastic_strain[e],
                        elems_.temperature[e]};
     const double s_rr0 = st.s_rr, s_zz0 = st.s_zz, s_tt0 = st.s_tt, s_rz0 = st.s_rz;
+    const double plastic_strain_old = st.plastic_strain;
     update_deviatoric_stress(model.strength, st, d_rr, d_zz, d_tt, d_rz, spin, dt, rho);
     // Deviatoric work with the mid-step stress (elastic and plastic), on the half-step volume.
     const double dev_power = 0.5 * ((s_rr0 + st.s_rr) * d_rr + (s_zz0 + st.s_zz) * d_zz + (s_tt0 + st.s_tt) * d_tt +
@@ -247,6 +376,25 @@ double Simulation::update_elems(double dt) {
     elems_.viscosity[e] = q;
     elems_.volume[e] = v_new;
     internal += pu.energy;
+
+    if (failure) {
+      // Cockcroft–Latham: omega += max(sigma_I, 0) dp / Wc, sigma_I the largest principal stress
+      // (the in-plane pair or the hoop stress); temperature: T >= Tc. First one wins (SPEC §1).
+      const double dp = st.plastic_strain - plastic_strain_old;
+      if (dp > 0.0 && model.cockcroft_latham_wc > 0.0) {
+        const double srr = st.s_rr - pu.pressure, szz = st.s_zz - pu.pressure, stt = st.s_tt - pu.pressure;
+        const double centre = 0.5 * (srr + szz), half = 0.5 * (srr - szz);
+        const double s1 = std::max(centre + std::sqrt(half * half + st.s_rz * st.s_rz), stt);
+        if (s1 > 0.0) elems_.damage[e] += s1 * dp / model.cockcroft_latham_wc;
+      }
+      if (elems_.damage[e] >= 1.0) {
+        failed_.push_back(e);
+        failed_mode_.push_back(FailureMode::cockcroft_latham);
+      } else if (st.temperature >= model.critical_temperature) {
+        failed_.push_back(e);
+        failed_mode_.push_back(FailureMode::temperature);
+      }
+    }
 
     const double k = eos_bulk_stiffness(model.eos, mu, pu.energy / v0, pu.pressure);
     const double c = std::sqrt(k / model.density0 + 4.0 / 3.0 * model.shear_modulus / rho);
@@ -273,7 +421,8 @@ double Simulation::initial_time_step() {
 
 EnergyLedger Simulation::ledger() const {
   // Full-body joules: the loops sum per radian.
-  return {kTwoPi * kinetic_, kTwoPi * internal_, kTwoPi * hourglass_work_, kTwoPi * contact_work_};
+  return {kTwoPi * kinetic_, kTwoPi * (internal_ + particle_energy_), kTwoPi * hourglass_work_, kTwoPi * contact_work_,
+          kTwoPi * eroded_};
 }
 
 void Simulation::record_history(double t, double dt) {
@@ -364,19 +513,24 @@ bool Simulation::step() {
   calc_forces_for_elems();
   calc_contact_forces(dt);
   advance_nodes(dt);
+  advance_particles(dt);
   t_ += dt;
   ++steps_;
   const double dt_elem = update_elems(dt);
   if (dt_elem < 0.0) { fail(failure_); return false; }
+  convert_failed_elems();
 
-  // Time-step control: the stiffest element and the contact closing-speed limit (SPEC §1, §9).
-  const double dt_next = std::min(sp.cfl_safety * dt_elem, contact_->time_step_limit(nodes_, sp.contact_closing_fraction));
-  if (!(dt_next > 0.0) || !std::isfinite(dt_next)) { fail("time step is not finite"); return false; }
+  // Time-step control: the stiffest element and the contact closing-speed limits (SPEC §1, §9).
+  const double dt_next = std::min({sp.cfl_safety * dt_elem, contact_->time_step_limit(nodes_, sp.contact_closing_fraction),
+                                   particle_contact_->time_step_limit()});
+  if (!(dt_next > 0.0) || std::isnan(dt_next)) { fail("time step is not finite"); return false; }
   if (dt_next < sp.dt_collapse_ratio * dt_first_) {
     fail(format("time step collapsed to %.3g s (%.3g of the first step)", dt_next, dt_next / dt_first_));
     return false;
   }
-  dt_ = dt_next;
+  // Once the limiting element converts, or only particles in free flight remain, the step may grow
+  // back, but never beyond a few first steps (nothing else bounds it then).
+  dt_ = std::min(dt_next, 4.0 * dt_first_);
   min_dt_ = std::min(min_dt_, dt_);
   // Energy monitoring: a run whose ledger stops balancing is stopped, never reported.
   const double e_now = ledger().total();
@@ -407,6 +561,7 @@ RunResult Simulation::finish() {
   result_.stop_reason = result_.status == "ok" ? "end_time" : "error";
   record_history(t_, dt_);
   result_.steps = steps_;
+  result_.particles = particles_.size();
   result_.time = t_;
   result_.final_dt = dt_;
   result_.min_dt = min_dt_;

@@ -11,6 +11,7 @@
 #include "artificial_viscosity.hpp"
 #include "equation_of_state.hpp"
 #include "field_writer.hpp"
+#include "particle_contact.hpp"
 #include "penalty_contact.hpp"
 #include "run_result.hpp"
 #include "scene.hpp"
@@ -25,6 +26,8 @@ struct PartModel {
   StrengthModel strength;
   double density0 = 0;
   double shear_modulus = 0;
+  double cockcroft_latham_wc = 0;  // Pa
+  double critical_temperature = 0; // K
 };
 
 class Simulation {
@@ -38,10 +41,14 @@ class Simulation {
   RunResult finish();
   double time() const { return t_; }
   double time_of_impact() const { return t_impact_; }
+  HistorySample finish_preview() const { HistorySample h; h.time = t_; h.dt = dt_; h.energy = ledger(); return h; }
 
   // Read access for measurements and tests.
   const NodeStore& nodes() const { return nodes_; }
   const ElementStore& elements() const { return elems_; }
+  const ParticleStore& particles() const { return particles_; }
+  // Converted mass (per radian) by failure mode, for the measurements.
+  double converted_mass(int part, FailureMode mode) const;
   const Scene& scene() const { return scene_; }
 
  private:
@@ -50,6 +57,9 @@ class Simulation {
   void calc_forces_for_elems();
   void calc_contact_forces(double dt);
   void advance_nodes(double dt);
+  void advance_particles(double dt);
+  // Failed elements leave the mesh as particles (SPEC §1); the one place touching both stores.
+  void convert_failed_elems();
   // Returns the smallest element step, or a negative value if the update failed (failure_ says why).
   double update_elems(double dt);
   EnergyLedger ledger() const;
@@ -65,10 +75,19 @@ class Simulation {
   double hourglass_kappa_ = 0.1;
   NodeStore nodes_;
   ElementStore elems_;
+  ParticleStore particles_;
+  std::vector<int> node_live_elems_;   // live elements around each node
+  std::vector<int> failed_;            // elements that failed this step, converted after the update
+  std::vector<FailureMode> failed_mode_;
+  std::vector<std::array<double, 3>> converted_by_part_;  // per part: mass by FailureMode
   std::unique_ptr<PenaltyContact> contact_;
+  std::unique_ptr<ParticleContact> particle_contact_;
   std::unique_ptr<FieldWriter> writer_;
   // ledger accumulated by the loops (per radian)
   double kinetic_ = 0, internal_ = 0, internal_end_of_step_ = 0, hourglass_work_ = 0, contact_work_ = 0, momentum_z_ = 0;
+  double particle_contact_work_ = 0;  // the particles' side of contact_work_
+  double particle_energy_ = 0;  // internal energy carried by particles
+  double eroded_ = 0;           // kinetic energy lost by conversion (node shares -> one velocity)
   std::string failure_;
   RunResult result_;
   // time loop

@@ -65,7 +65,8 @@ struct ElementStore {
 struct ParticleStore {
   std::vector<double> r, z, vr, vz, fr, fz;
   std::vector<double> mass;        // per radian (the element's full ring mass / 2 pi)
-  std::vector<double> radius;      // contact radius of the ring's cross-section
+  std::vector<double> radius;      // contact radius of the ring's cross-section (grows to nominal)
+  std::vector<double> nominal_radius;
   std::vector<double> energy;      // internal energy carried from the element (J per radian)
   std::vector<double> temperature;
   std::vector<int> part;           // origin part

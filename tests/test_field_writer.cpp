@@ -1,5 +1,6 @@
-// FieldWriter: what it writes reads back exactly through the HDF5 C API, the XDMF sidecar points
-// ParaView at it, and nothing half-written survives an aborted run.
+// FieldWriter: what it writes (mesh, element fields, particles) reads back exactly through the
+// HDF5 C API, the XDMF sidecar points ParaView at it, and nothing half-written survives an
+// aborted run.
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <unistd.h>
@@ -54,6 +55,16 @@ struct TwoQuadMesh {
   std::vector<int> alive = {1, 0};
   std::vector<double> pressure_pa = {1.25e9, -3.5e8};
   std::vector<double> plastic_strain = {0.125, 0.0};
+  // Three particles, as the second quad's conversion might leave them.
+  std::vector<double> particle_r = {1.5e-3, 1.25e-3, 1.75e-3};
+  std::vector<double> particle_z = {0.5e-3, 0.25e-3, 0.75e-3};
+  std::vector<double> particle_vr = {10.0, -2.5, 0.0};
+  std::vector<double> particle_vz = {-6700.0, -6650.5, -6600.25};
+  std::vector<double> particle_radius = {1.25e-4, 1.5e-4, 1e-4};
+  std::vector<double> particle_mass = {1.0e-6, 2.5e-6, 3.125e-7};
+  std::vector<int> particle_part = {2, 2, 1};
+  std::vector<int> particle_mode = {1, 2, 1};
+  std::vector<double> particle_temperature = {650.0, 804.5, 293.0};
 
   SnapshotView view(double time) const {
     SnapshotView v;
@@ -68,6 +79,20 @@ struct TwoQuadMesh {
     v.alive = alive.data();
     v.element_fields = {{"pressure_pa", pressure_pa.data()},
                         {"plastic_strain", plastic_strain.data()}};
+    return v;
+  }
+  SnapshotView view_with_particles(double time) const {
+    SnapshotView v = view(time);
+    v.num_particles = 3;
+    v.particle_r = particle_r.data();
+    v.particle_z = particle_z.data();
+    v.particle_vr = particle_vr.data();
+    v.particle_vz = particle_vz.data();
+    v.particle_radius = particle_radius.data();
+    v.particle_mass = particle_mass.data();
+    v.particle_part = particle_part.data();
+    v.particle_mode = particle_mode.data();
+    v.particle_temperature = particle_temperature.data();
     return v;
   }
 };
@@ -169,14 +194,17 @@ bool have_tool(const char* name) {
   return std::system((std::string("command -v ") + name + " >/dev/null 2>&1").c_str()) == 0;
 }
 
-// Writes the reference run: two snapshots (the second with moved nodes) and three samples.
+// Writes the reference run and three samples: two snapshots, the first with both quads alive and
+// no particles, the second with moved nodes, the second quad converted and three particles.
 void write_reference_run(const fs::path& h5) {
   TwoQuadMesh mesh;
   FieldWriter writer(h5.string(), mesh.part.data(), 2);
+  mesh.alive = {1, 1};
   writer.write_snapshot(mesh.view(0.0));
+  mesh.alive = {1, 0};
   for (double& z : mesh.z) z -= 1e-4;
   for (double& p : mesh.pressure_pa) p *= 2;
-  writer.write_snapshot(mesh.view(2.5e-7));
+  writer.write_snapshot(mesh.view_with_particles(2.5e-7));
   writer.write_history(three_samples());
   writer.close();
 }
@@ -210,7 +238,8 @@ TEST_F(FieldWriterTest, ReadsBackExactly) {
     EXPECT_EQ(velocity[2 * i], mesh.vr[i]);
     EXPECT_EQ(velocity[2 * i + 1], mesh.vz[i]);
   }
-  EXPECT_EQ(read_dataset<int>(file.id, "/snapshots/001/alive"), mesh.alive);
+  EXPECT_EQ(read_dataset<int>(file.id, "/snapshots/000/alive"), (std::vector<int>{1, 1}));
+  EXPECT_EQ(read_dataset<int>(file.id, "/snapshots/001/alive"), (std::vector<int>{1, 0}));
   EXPECT_EQ(read_dataset<double>(file.id, "/snapshots/000/pressure_pa"), mesh.pressure_pa);
   EXPECT_EQ(read_dataset<double>(file.id, "/snapshots/001/pressure_pa"),
             (std::vector<double>{2.5e9, -7e8}));
@@ -244,28 +273,146 @@ TEST_F(FieldWriterTest, ReadsBackExactly) {
   EXPECT_EQ(read_string_attribute(file.id, "/history/kinetic_j", "units"), "J");
 }
 
+TEST_F(FieldWriterTest, ParticlesReadBackExactly) {
+  const fs::path h5 = dir_ / "fields.h5";
+  write_reference_run(h5);
+  H5File file(h5);
+  ASSERT_GE(file.id, 0);
+  const TwoQuadMesh mesh;
+  const std::string at = "/snapshots/001/particles/";
+
+  EXPECT_EQ(dataset_shape(file.id, at + "coordinates"), (std::vector<hsize_t>{3, 2}));
+  EXPECT_EQ(dataset_shape(file.id, at + "velocity"), (std::vector<hsize_t>{3, 2}));
+  const auto coords = read_dataset<double>(file.id, at + "coordinates");
+  const auto velocity = read_dataset<double>(file.id, at + "velocity");
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(coords[2 * i], mesh.particle_r[i]);
+    EXPECT_EQ(coords[2 * i + 1], mesh.particle_z[i]);
+    EXPECT_EQ(velocity[2 * i], mesh.particle_vr[i]);
+    EXPECT_EQ(velocity[2 * i + 1], mesh.particle_vz[i]);
+  }
+  EXPECT_EQ(read_dataset<double>(file.id, at + "radius"), mesh.particle_radius);
+  EXPECT_EQ(read_dataset<double>(file.id, at + "mass"), mesh.particle_mass);
+  EXPECT_EQ(read_dataset<int>(file.id, at + "part"), mesh.particle_part);
+  EXPECT_EQ(read_dataset<int>(file.id, at + "failure_mode"), mesh.particle_mode);
+  EXPECT_EQ(read_dataset<double>(file.id, at + "temperature_k"), mesh.particle_temperature);
+  EXPECT_EQ(read_string_attribute(file.id, at + "coordinates", "units"), "m");
+  EXPECT_EQ(read_string_attribute(file.id, at + "velocity", "units"), "m/s");
+  EXPECT_EQ(read_string_attribute(file.id, at + "radius", "units"), "m");
+  EXPECT_EQ(read_string_attribute(file.id, at + "mass", "units"), "kg/rad");
+  EXPECT_EQ(read_string_attribute(file.id, at + "temperature_k", "units"), "K");
+  EXPECT_NE(read_string_attribute(file.id, at + "failure_mode", "meaning").find("2 temperature"),
+            std::string::npos);
+
+  // Before anything failed: the same datasets, 0 long.
+  EXPECT_EQ(dataset_shape(file.id, "/snapshots/000/particles/coordinates"),
+            (std::vector<hsize_t>{0, 2}));
+  EXPECT_EQ(dataset_shape(file.id, "/snapshots/000/particles/failure_mode"),
+            (std::vector<hsize_t>{0}));
+  EXPECT_EQ(read_dataset<int>(file.id, "/mesh/particle_vertices"), (std::vector<int>{0, 1, 2}));
+}
+
 TEST_F(FieldWriterTest, XdmfSidecarPointsAtTheFile) {
   write_reference_run(dir_ / "fields.h5");
   const fs::path xdmf = dir_ / "fields.xdmf";
   ASSERT_TRUE(fs::exists(xdmf));
   const std::string text = read_text(xdmf);
 
-  EXPECT_EQ(count_of(text, "GridType=\"Uniform\""), 2);
+  // Per snapshot a spatial collection: the mesh, and the particles where there are any.
   EXPECT_EQ(count_of(text, "CollectionType=\"Temporal\""), 1);
+  EXPECT_EQ(count_of(text, "CollectionType=\"Spatial\""), 2);
+  EXPECT_EQ(count_of(text, "GridType=\"Uniform\""), 3);
+  EXPECT_EQ(count_of(text, "<Grid Name=\"mesh\""), 2);
+  EXPECT_EQ(count_of(text, "<Grid Name=\"particles\""), 1);
   EXPECT_EQ(count_of(text, "TopologyType=\"Quadrilateral\""), 2);
-  EXPECT_EQ(count_of(text, "GeometryType=\"XY\""), 2);
+  EXPECT_EQ(count_of(text, "TopologyType=\"Polyvertex\" NumberOfElements=\"3\""), 1);
+  EXPECT_EQ(count_of(text, "GeometryType=\"XY\""), 3);
   EXPECT_EQ(count_of(text, ">fields.h5:/mesh/connectivity<"), 2);
+  EXPECT_EQ(count_of(text, ">fields.h5:/mesh/particle_vertices<"), 1);
   EXPECT_EQ(count_of(text, ">fields.h5:/snapshots/001/coordinates<"), 1);
   EXPECT_EQ(count_of(text, ">fields.h5:/snapshots/001/pressure_pa<"), 1);
+  EXPECT_EQ(count_of(text, ">fields.h5:/snapshots/001/particles/coordinates<"), 1);
+  EXPECT_EQ(count_of(text, ">fields.h5:/snapshots/001/particles/temperature_k<"), 1);
+  EXPECT_EQ(count_of(text, "/snapshots/000/particles/"), 0);
   EXPECT_EQ(count_of(text, "<Time Value=\"0\"/>"), 1);
   EXPECT_EQ(count_of(text, "<Time Value=\"2.5e-07\"/>"), 1);
   EXPECT_EQ(count_of(text, "Center=\"Cell\""), 2 * 4);  // part, alive, pressure, plastic strain
-  EXPECT_EQ(count_of(text, "Center=\"Node\""), 2 * 2);  // velocity_r, velocity_z
+  // velocity on the nodes; on the particles velocity, radius, mass, part, failure mode, T
+  EXPECT_EQ(count_of(text, "Center=\"Node\""), 2 * 1 + 6);
+  EXPECT_EQ(count_of(text, "<Attribute Name=\"velocity\" AttributeType=\"Vector\""), 2 + 1);
   EXPECT_EQ(text.find(dir_.string()), std::string::npos) << "paths must be relative";
   EXPECT_EQ(files_in_dir(), (std::vector<std::string>{"fields.h5", "fields.xdmf"}));
 
   if (!have_tool("xmllint")) GTEST_SKIP() << "xmllint not installed: XML well-formedness unchecked";
   EXPECT_EQ(std::system(("xmllint --noout " + xdmf.string()).c_str()), 0);
+}
+
+TEST_F(FieldWriterTest, RunWithoutParticlesHasNoParticleGrid) {
+  TwoQuadMesh mesh;
+  const fs::path h5 = dir_ / "intact.h5";
+  {
+    FieldWriter writer(h5.string(), mesh.part.data(), 2);
+    writer.write_snapshot(mesh.view(0.0));
+    writer.write_snapshot(mesh.view(1e-7));
+    writer.write_history(three_samples());
+    writer.close();
+  }
+  H5File file(h5);
+  EXPECT_EQ(dataset_shape(file.id, "/snapshots/001/particles/coordinates"),
+            (std::vector<hsize_t>{0, 2}));
+  EXPECT_EQ(dataset_shape(file.id, "/mesh/particle_vertices"), (std::vector<hsize_t>{0}));
+  const fs::path xdmf = dir_ / "intact.xdmf";
+  const std::string text = read_text(xdmf);
+  EXPECT_EQ(count_of(text, "CollectionType=\"Spatial\""), 2);
+  EXPECT_EQ(count_of(text, "GridType=\"Uniform\""), 2);
+  EXPECT_EQ(text.find("Polyvertex"), std::string::npos);
+  EXPECT_EQ(text.find("particle"), std::string::npos);
+  if (!have_tool("xmllint")) GTEST_SKIP() << "xmllint not installed: XML well-formedness unchecked";
+  EXPECT_EQ(std::system(("xmllint --noout " + xdmf.string()).c_str()), 0);
+}
+
+// ParaView's own readers, where it is installed: all three open every snapshot with the right
+// blocks, arrays and values (velocities as 2- or 3-component vectors).
+TEST_F(FieldWriterTest, ParaViewReadsMeshAndParticles) {
+  if (!have_tool("pvpython")) GTEST_SKIP() << "pvpython (ParaView) not installed";
+  write_reference_run(dir_ / "fields.h5");
+  const fs::path script = dir_ / "check.py";
+  std::ofstream(script) << R"(import sys
+from paraview import simple as pv
+from paraview import servermanager as sm
+path = sys.argv[1]
+def leaves(d):
+    if d.IsA('vtkMultiBlockDataSet'):
+        for i in range(d.GetNumberOfBlocks()): yield from leaves(d.GetBlock(i))
+    elif d.IsA('vtkMultiPieceDataSet'):
+        for i in range(d.GetNumberOfPieces()): yield from leaves(d.GetPiece(i))
+    elif d is not None: yield d
+for make in (pv.Xdmf3ReaderS, pv.Xdmf3ReaderT, pv.XDMFReader):
+    name = make.__name__
+    reader = make(FileNames=[path]) if make is pv.XDMFReader else make(FileName=[path])
+    times = list(reader.TimestepValues)
+    assert times == [0.0, 2.5e-07], (name, times)
+    shapes = []
+    for t in times:
+        reader.UpdatePipeline(t)
+        shapes.append(sorted((b.GetNumberOfPoints(), b.GetNumberOfCells()) for b in leaves(sm.Fetch(reader))))
+    assert shapes == [[(6, 2)], [(3, 3), (6, 2)]], (name, shapes)
+    particles = [b for b in leaves(sm.Fetch(reader)) if b.GetNumberOfPoints() == 3][0]
+    mesh = [b for b in leaves(sm.Fetch(reader)) if b.GetNumberOfPoints() == 6][0]
+    pd = particles.GetPointData()
+    v = pd.GetArray('velocity')
+    assert v is not None and v.GetTuple(1)[:2] == (-2.5, -6650.5), (name, v and v.GetTuple(1))
+    assert pd.GetArray('temperature_k').GetTuple1(1) == 804.5, name
+    assert pd.GetArray('failure_mode').GetTuple1(1) == 2, name
+    assert particles.GetPoint(2)[:2] == (1.75e-3, 0.75e-3), (name, particles.GetPoint(2))
+    assert mesh.GetPointData().GetArray('velocity').GetTuple(5)[:2] == (3.0, -200.0), name
+    assert mesh.GetCellData().GetArray('alive').GetTuple1(1) == 0, name
+print('ok')
+)";
+  const std::string command = "pvpython --force-offscreen-rendering " + script.string() + " " +
+                              (dir_ / "fields.xdmf").string() + " > " +
+                              (dir_ / "pv.txt").string() + " 2>&1";
+  EXPECT_EQ(std::system(command.c_str()), 0) << read_text(dir_ / "pv.txt");
 }
 
 TEST_F(FieldWriterTest, H5dumpReadsTheFile) {
@@ -350,6 +497,20 @@ TEST_F(FieldWriterTest, ErrorsNameThePath) {
     }
     view = mesh.view(1e-7);
     view.num_elems = 1;
+    EXPECT_THROW(writer.write_snapshot(view), std::runtime_error);
+    view = mesh.view(1e-7);
+    view.element_fields.push_back({"particles", mesh.pressure_pa.data()});  // the group's name
+    EXPECT_THROW(writer.write_snapshot(view), std::runtime_error);
+    view = mesh.view_with_particles(1e-7);
+    view.particle_mode = nullptr;
+    try {
+      writer.write_snapshot(view);
+      FAIL() << "expected std::runtime_error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("3 particles but no particle_mode"), std::string::npos)
+          << e.what();
+    }
+    view.num_particles = -1;
     EXPECT_THROW(writer.write_snapshot(view), std::runtime_error);
     writer.write_snapshot(mesh.view(2e-7));  // the rejected snapshots left nothing behind
     writer.write_history(three_samples());

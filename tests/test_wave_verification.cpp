@@ -81,6 +81,7 @@ TEST(Verification, FlyerPlateHugoniotPressure) {
   auto target = block("target", 0, 0.5, -12.0, -0.005, 2, 96, EosKind::mie_gruneisen, StrengthKind::mjc);
   target.confine_radial = true;
   scene.parts = {flyer, target};
+  scene.solver.failure = false;  // the shocked state, not spall: no conversion in a 1D column
 
   Simulation sim(scene, {});
   const RunResult r = sim.run();

@@ -1,0 +1,72 @@
+#pragma once
+// Contact of discrete particles (rings of the axisymmetric model) with each other and with the
+// element surfaces (SPEC §1): linear spring–dashpot normal force F_n = max(0, k delta - c v_n),
+// k = s m* / dt_k^2 (the soft-constraint scaling of the solid contact, with a fixed reference
+// step dt_k, so the step stays stable whatever the masses and no feedback stiffens it), c = 2 zeta sqrt(m* k), and Coulomb friction |F_t| <= mu F_n
+// (static = dynamic), capped so it never reverses the tangential slip within one step.
+// Forces are per radian on both sides, equal and opposite: axial momentum is conserved exactly.
+// Neighbours come from a uniform bucket grid rebuilt each step, so the cost is linear in the
+// number of particles.
+// A particle is born where its element was, squeezed between neighbours: at its nominal radius
+// it would overlap them, and the springs would release energy that no work stored (measured: the
+// particles then gained ~10% of the impact energy in a 6.7 km/s run). So a particle's contact
+// radius is fitted to the free space around it when it is born and grows back to nominal only
+// into free space; overlaps then only ever come from motion, and the contact work balances.
+#include <limits>
+#include <vector>
+
+#include "penalty_contact.hpp"
+#include "state.hpp"
+
+namespace hvi {
+
+struct ParticleContactParams {
+  double penalty_scale = 0.1;
+  double friction = 0.01;
+  double damping_ratio = 0.0;
+  double closing_fraction = 0.4;
+};
+
+class ParticleContact {
+ public:
+  explicit ParticleContact(ParticleContactParams params) : params_(params) {}
+
+  // Adds contact forces to particles.fr/fz and to the nodes of the faces they touch (recording the
+  // nodes' share in fr_contact/fz_contact like the solid contact). Returns the work rate bookkeeping
+  // is done by the caller through the recorded forces. Returns the number of touching pairs.
+  // dt_stiffness sets k = s m* / dt_stiffness^2 (>= dt).
+  int apply(ParticleStore& particles, NodeStore& nodes, const PenaltyContact& surfaces, double dt, double dt_stiffness);
+
+  // Faces exposed by a conversion at (r, z) (the converted cell's edges, within `reach`): particles
+  // there may refit their radius downwards once, so a new face does not start inside one.
+  void note_new_faces(double r, double z, double reach) { new_faces_.push_back({r, z, reach}); }
+
+  // Largest step for which no approaching particle closes more than closing_fraction of its radius
+  // (measured on the pairs found close in the last apply()).
+  double time_step_limit() const { return dt_limit_; }
+
+ private:
+  void build_particle_grid(const ParticleStore& particles);
+  void build_face_grid(const NodeStore& nodes, const PenaltyContact& surfaces);
+  int particle_pairs(ParticleStore& particles, double dt);
+  void fit_radii(ParticleStore& particles, const NodeStore& nodes, const PenaltyContact& surfaces);
+  double face_clearance(const ParticleStore& particles, int i, const NodeStore& nodes, const PenaltyContact& surfaces) const;
+  double dt_stiffness_ = 0;
+  int particle_faces(ParticleStore& particles, NodeStore& nodes, const PenaltyContact& surfaces, double dt);
+
+  ParticleContactParams params_;
+  std::vector<std::array<double, 3>> new_faces_;
+  std::vector<std::uint8_t> may_shrink_;
+  double dt_limit_ = std::numeric_limits<double>::max();
+  // particle grid
+  double p_cell_ = 0, p_r0_ = 0, p_z0_ = 0;
+  int p_nr_ = 0, p_nz_ = 0;
+  std::vector<int> p_start_, p_items_, p_fill_;
+  // face grid over every part's surface segments: (part, segment) pairs
+  double f_cell_ = 0, f_r0_ = 0, f_z0_ = 0;
+  int f_nr_ = 0, f_nz_ = 0;
+  std::vector<int> f_start_, f_fill_;
+  std::vector<std::array<int, 2>> f_items_;  // (part, segment index)
+};
+
+}  // namespace hvi
