@@ -30,7 +30,7 @@ const char* const usage =
     "\n"
     "run: simulate one scene (docs/scene-format.md). --set overrides a field of the scene file by its\n"
     "dotted path (value read as JSON if it parses, else as a string); --out DIR (default\n"
-    "out/<scene name>) receives summary.json, scene.json and, if output.hdf5, run.h5; --json prints\n"
+    "out/<scene name>) receives summary.json, scene.json and, if output.hdf5, run.h5 (+ .xdmf), if output.pictures, section_*.svg; --json prints\n"
     "the result as one JSON object on stdout. Exit status: 0 ok, 1 run error, 2 bad input.\n";
 
 struct RunArgs {
@@ -145,7 +145,7 @@ int run_and_report(const RunArgs& parsed, const hvi::Scene& scene, const nlohman
   write_json_atomically(out_dir / "scene.json", resolved);
 
   hvi::RunOptions options;
-  if (scene.output.hdf5) options.output_dir = out_dir.string();
+  if (scene.output.hdf5 || scene.output.pictures) options.output_dir = out_dir.string();
   auto last_report = std::chrono::steady_clock::now();
   options.progress = [&last_report](double t, double end) {
     const auto now = std::chrono::steady_clock::now();

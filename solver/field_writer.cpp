@@ -166,7 +166,7 @@ struct FieldWriter::Impl {
   int num_nodes = -1;             // fixed by the first snapshot
   std::vector<int> connectivity;  // written once to /mesh, checked unchanged after
   std::vector<SnapshotRecord> snapshots;
-  int max_particles = 0;          // length of /mesh/particle_vertices, written on close
+  int max_particles = 0;  // length of /mesh/particle_vertices, written on close
   bool history_written = false;
   bool closed = false;
 
@@ -275,10 +275,11 @@ FieldWriter::FieldWriter(std::string path, const int* elem_part, int num_elems)
   w.file = w.check(H5Fcreate(w.h5_tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
                    "cannot create " + w.h5_tmp.string());
 
-  w.write_string_attribute(w.file, "description",
-                           "hvi run output: axisymmetric fields (r, z) and time histories; "
-                           "energies and axial momentum of the full body of revolution (2 pi x per radian)",
-                           "/");
+  w.write_string_attribute(
+      w.file, "description",
+      "hvi run output: axisymmetric fields (r, z) and time histories; "
+      "energies and axial momentum of the full body of revolution (2 pi x per radian)",
+      "/");
   Handle mesh = w.create_group(w.file, "mesh");
   w.write_dataset(mesh.get(), "part", "/mesh/part", {hsize_t(num_elems)}, true, elem_part, nullptr);
   w.create_group(w.file, "snapshots");
@@ -317,10 +318,14 @@ void FieldWriter::write_snapshot(const SnapshotView& view) {
   if (view.num_particles < 0) w.fail(where + ": negative particle count");
   if (view.num_particles > 0) {
     const std::pair<const void*, const char*> arrays[] = {
-        {view.particle_r, "particle_r"},         {view.particle_z, "particle_z"},
-        {view.particle_vr, "particle_vr"},       {view.particle_vz, "particle_vz"},
-        {view.particle_radius, "particle_radius"}, {view.particle_mass, "particle_mass"},
-        {view.particle_part, "particle_part"},   {view.particle_mode, "particle_mode"},
+        {view.particle_r, "particle_r"},
+        {view.particle_z, "particle_z"},
+        {view.particle_vr, "particle_vr"},
+        {view.particle_vz, "particle_vz"},
+        {view.particle_radius, "particle_radius"},
+        {view.particle_mass, "particle_mass"},
+        {view.particle_part, "particle_part"},
+        {view.particle_mode, "particle_mode"},
         {view.particle_temperature, "particle_temperature"},
     };
     for (const auto& [data, name] : arrays) {
@@ -493,8 +498,8 @@ void FieldWriter::Impl::write_xdmf() const {
   };
   auto scalar_attribute = [&](const std::string& name, const char* center, const std::string& n,
                               bool integer, const std::string& path) {
-    x << "          <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\""
-      << center << "\">\n";
+    x << "          <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"" << center
+      << "\">\n";
     hdf_item(n, integer, path, "            ");
     x << "          </Attribute>\n";
   };
@@ -511,7 +516,8 @@ void FieldWriter::Impl::write_xdmf() const {
       << "        <Time Value=\"" << exact_decimal(s.time) << "\"/>\n";
 
     x << "        <Grid Name=\"mesh\" GridType=\"Uniform\">\n"
-      << "          <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"" << elems << "\">\n";
+      << "          <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"" << elems
+      << "\">\n";
     hdf_item(elems + " 4", true, "/mesh/connectivity", "            ");
     x << "          </Topology>\n"
       << "          <Geometry GeometryType=\"XY\">\n";

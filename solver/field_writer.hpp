@@ -6,8 +6,8 @@
 //   /snapshots/<k>/time           attribute, s
 //   /snapshots/<k>/coordinates    (nodes x 2: r, z)  m
 //   /snapshots/<k>/velocity       (nodes x 2)        m/s
-//   /snapshots/<k>/alive          (elements, int)    1 live, 0 converted to particles; may change per snapshot
-//   /snapshots/<k>/<element field> (elements)        e.g. pressure_pa, plastic_strain, temperature_k
+//   /snapshots/<k>/alive          (elements, int)    1 live, 0 converted (may change per snapshot)
+//   /snapshots/<k>/<element field> (elements)        e.g. pressure_pa, plastic_strain
 //   /snapshots/<k>/particles/     discrete particles (rings) at that time, n = their count then
 //                                 (0 before anything fails: the datasets are then 0 long):
 //       coordinates (n x 2: r, z) m, velocity (n x 2) m/s, radius (n) m, mass (n) kg/rad,

@@ -12,8 +12,9 @@ constexpr double kEndTolerance = 0.02;  // fraction of a segment length
 }  // namespace
 
 PenaltyContact::PenaltyContact(const NodeStore& nodes, const ElementStore& elems, int num_parts,
-                               double penalty_scale)
-    : surfaces_(num_parts), penalty_scale_(penalty_scale) {
+                               double penalty_scale, double damping_ratio, double closing_fraction)
+    : surfaces_(num_parts), penalty_scale_(penalty_scale), damping_ratio_(damping_ratio),
+      closing_fraction_(closing_fraction) {
   // Neighbour across each element edge (or -1), found once: the surfaces are then rebuilt from it
   // in linear time whenever elements convert.
   std::map<std::pair<int, int>, std::pair<int, int>> first_owner;  // edge -> (element, local edge)
@@ -51,6 +52,15 @@ void PenaltyContact::rebuild_surfaces(const NodeStore& nodes, const ElementStore
   }
   for (int n = 0; n < nodes.size(); ++n)
     if (on_surface_[n]) surfaces_[nodes.part[n]].nodes.push_back(n);
+  median_length_.assign(surfaces_.size(), 0.0);
+  for (std::size_t p = 0; p < surfaces_.size(); ++p) {
+    std::vector<double> lengths;
+    for (const auto& sgm : surfaces_[p].segments)
+      lengths.push_back(std::hypot(nodes.r[sgm[1]] - nodes.r[sgm[0]], nodes.z[sgm[1]] - nodes.z[sgm[0]]));
+    if (lengths.empty()) continue;
+    std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
+    median_length_[p] = lengths[lengths.size() / 2];
+  }
 }
 
 PenaltyContact::Box PenaltyContact::bounding_box(const NodeStore& nodes, int part, double pad) const {
@@ -138,6 +148,14 @@ int PenaltyContact::contact_pair(NodeStore& nodes, int slave_part, int master_pa
       const double len = std::sqrt(len2);
       const double nr = tz / len, nz = -tr / len;  // outward normal: right of a -> b
       const double gap = dr * nr + dz * nz;
+      if (gap > -segment_depth_[s] && gap < len) {
+        // A node this close to a face it approaches may close at most `fraction` of the face's
+        // length in one step (the local closing-speed limit, SPEC §9).
+        const double w = std::clamp(xi, 0.0, 1.0);
+        const double closing = -((nodes.vr[n] - (1 - w) * nodes.vr[a] - w * nodes.vr[b]) * nr +
+                                 (nodes.vz[n] - (1 - w) * nodes.vz[a] - w * nodes.vz[b]) * nz);
+        if (closing > 0) local_dt_limit_ = std::min(local_dt_limit_, closing_fraction_ * len / closing);
+      }
       if (gap >= 0.0 || -gap > segment_depth_[s] || gap <= best_gap) continue;
       best = s;
       best_xi = std::clamp(xi, 0.0, 1.0);
@@ -169,8 +187,14 @@ int PenaltyContact::contact_pair(NodeStore& nodes, int slave_part, int master_pa
     touching_[n] = 1;
     face_[n] = face;
     last_penetration_[n] = penetration;
-    const double force = std::max(0.0, normal_force_[n] + penalty_scale_ * m_reduced / (dt * dt) * increment);
-    normal_force_[n] = force;
+    const double k = penalty_scale_ * m_reduced / (dt * dt);
+    const double spring = std::max(0.0, normal_force_[n] + k * increment);
+    normal_force_[n] = spring;
+    // Normal dashpot while touching (a fraction of critical damping): calms the contact's own
+    // chatter; its work is dissipated and booked with the contact energy.
+    const double closing = -((nodes.vr[n] - wa * nodes.vr[a] - wb * nodes.vr[b]) * best_nr +
+                             (nodes.vz[n] - wa * nodes.vz[a] - wb * nodes.vz[b]) * best_nz);
+    const double force = std::max(0.0, spring + 2.0 * damping_ratio_ * std::sqrt(k * m_reduced) * closing);
     const double f_r = force * best_nr, f_z = force * best_nz;
     nodes.fr[n] += f_r; nodes.fz[n] += f_z;
     nodes.fr_contact[n] += f_r; nodes.fz_contact[n] += f_z;
@@ -184,6 +208,7 @@ int PenaltyContact::contact_pair(NodeStore& nodes, int slave_part, int master_pa
 }
 
 int PenaltyContact::apply(NodeStore& nodes, double dt) {
+  local_dt_limit_ = std::numeric_limits<double>::max();
   for (const auto& s : surfaces_)
     for (int n : s.nodes) { nodes.fr_contact[n] = 0; nodes.fz_contact[n] = 0; }
   if (touching_.size() != static_cast<std::size_t>(nodes.size())) {
@@ -216,19 +241,21 @@ int PenaltyContact::apply(NodeStore& nodes, double dt) {
 }
 
 double PenaltyContact::time_step_limit(const NodeStore& nodes, double fraction) const {
+  // Two limits: the local one found by the last apply() (node-face pairs in reach), and a global
+  // guard so that no node can jump past the search reach of a face before it is seen: the fastest
+  // surface nodes of two parts may close at most `fraction` of the parts' median face length.
   const int parts = static_cast<int>(surfaces_.size());
-  if (parts < 2) return std::numeric_limits<double>::max();
-  std::vector<double> speed(parts, 0.0), shortest(parts, std::numeric_limits<double>::max());
-  for (int p = 0; p < parts; ++p) {
+  double limit = local_dt_limit_;
+  if (parts < 2) return limit;
+  std::vector<double>& speed = scratch_speed_;
+  speed.assign(parts, 0.0);
+  for (int p = 0; p < parts; ++p)
     for (int n : surfaces_[p].nodes) speed[p] = std::max(speed[p], std::hypot(nodes.vr[n], nodes.vz[n]));
-    for (const auto& s : surfaces_[p].segments)
-      shortest[p] = std::min(shortest[p], std::hypot(nodes.r[s[1]] - nodes.r[s[0]], nodes.z[s[1]] - nodes.z[s[0]]));
-  }
-  double limit = std::numeric_limits<double>::max();
   for (int a = 0; a < parts; ++a)
     for (int b = a + 1; b < parts; ++b) {
       const double closing = speed[a] + speed[b];
-      if (closing > 0) limit = std::min(limit, fraction * std::min(shortest[a], shortest[b]) / closing);
+      const double length = std::min(median_length_[a], median_length_[b]);
+      if (closing > 0 && length > 0) limit = std::min(limit, fraction * length / closing);
     }
   return limit;
 }

@@ -8,6 +8,7 @@
 // The equal and opposite force goes to the segment's two nodes by their linear shape functions,
 // so momentum is conserved exactly.
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "state.hpp"
@@ -21,14 +22,16 @@ struct ContactSurface {
 
 class PenaltyContact {
  public:
-  PenaltyContact(const NodeStore& nodes, const ElementStore& elems, int num_parts, double penalty_scale);
+  PenaltyContact(const NodeStore& nodes, const ElementStore& elems, int num_parts, double penalty_scale,
+                 double damping_ratio, double closing_fraction);
 
   // Adds contact forces to nodes.fr/fz and records them in fr_contact/fz_contact (which it zeroes
   // first for the surface nodes). dt is the step about to be taken. Returns the number of penetrating nodes.
   int apply(NodeStore& nodes, double dt);
 
-  // The step limit from closing speed: no node closes more than `fraction` of the shortest segment
-  // of a surface it may touch in one step (SPEC §9: closing speed exceeds the wave speed).
+  // The step limit from closing speed (SPEC §9: closing speed exceeds the wave speed): no node
+  // closes more than `fraction` of a nearby face it approaches in one step, nor, as a guard, of
+  // the median face length of a part it may meet.
   double time_step_limit(const NodeStore& nodes, double fraction) const;
 
   // Called after elements convert: faces newly exposed become contact faces.
@@ -51,6 +54,11 @@ class PenaltyContact {
   std::vector<double> normal_force_, last_penetration_;
   std::vector<int> face_;  // (master part << 24) + face index it touched
   double penalty_scale_;
+  double damping_ratio_;
+  double closing_fraction_;
+  double local_dt_limit_ = std::numeric_limits<double>::max();
+  std::vector<double> median_length_;
+  mutable std::vector<double> scratch_speed_;
   // bucket grid over the master surface being searched (rebuilt per part per step, no allocation
   // once warm): cells of size cell_, segments binned by their padded bounding box (CSR layout)
   double cell_ = 0, grid_r0_ = 0, grid_z0_ = 0;

@@ -49,12 +49,15 @@ struct SolverSpec {
   double bulk_viscosity_quadratic = 1.5;
   double bulk_viscosity_linear = 0.06;
   double hourglass_coefficient = 0.1;  // Flanagan–Belytschko viscous kappa
-  double contact_penalty = 0.1;        // s in k = s m* / dt^2 (LS-DYNA SOFT=1 uses 0.1 too)
+  double contact_penalty = 0.4;        // s in k = s m* / dt^2: the smallest that carries a 6.7 km/s shock (tests)
+  double contact_damping = 0.0;        // solid contact dashpot, fraction of critical damping
   double contact_closing_fraction = 0.4;  // no node closes more than this fraction of an element per step
   bool failure = true;                 // Cockcroft–Latham and temperature failure, conversion to particles
   double friction = 0.01;              // Coulomb coefficient of particle contact (static = dynamic)
   double particle_damping = 0.0;       // particle contact dashpot, fraction of critical damping
   double energy_error_limit = 0.05;    // a run whose energy error exceeds this stops with status error
+  double erosion_dt_ratio = 0.05;      // with failure on: an element whose step falls below this fraction of
+                                       // the initial element step converts to a particle
   double dt_collapse_ratio = 1e-3;     // dt below this fraction of the first step: status error
   long max_steps = 50000000;
 };

@@ -163,11 +163,13 @@ SolverSpec read_solver(ObjectReader r) {
   s.bulk_viscosity_linear = r.number("bulk_viscosity_linear", s.bulk_viscosity_linear, ge_le(0, 10));
   s.hourglass_coefficient = r.number("hourglass_coefficient", s.hourglass_coefficient, ge_le(0, 1));
   s.contact_penalty = r.number("contact_penalty", s.contact_penalty, gt_le(0, 4));
+  s.contact_damping = r.number("contact_damping", s.contact_damping, ge_le(0, 1));
   s.contact_closing_fraction = r.number("contact_closing_fraction", s.contact_closing_fraction, gt_le(0, 1));
   s.failure = r.boolean("failure", s.failure);
   s.friction = r.number("friction", s.friction, ge_le(0, 1));
   s.particle_damping = r.number("particle_damping", s.particle_damping, ge_le(0, 1));
   s.energy_error_limit = r.number("energy_error_limit", s.energy_error_limit, gt_le(0, 1));
+  s.erosion_dt_ratio = r.number("erosion_dt_ratio", s.erosion_dt_ratio, ge_le(0, 0.5));
   s.dt_collapse_ratio = r.number("dt_collapse_ratio", s.dt_collapse_ratio, gt_lt(0, 1));
   s.max_steps = r.integer("max_steps", s.max_steps, 1, 1'000'000'000'000L);
   r.finish();

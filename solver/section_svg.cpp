@@ -21,9 +21,10 @@ namespace hvi {
 namespace {
 
 constexpr double kMmPerM = 1e3;
-constexpr double kPlotLongSidePx = 800;  // the longer side of the plot area
-constexpr double kMaxAspect = 4;         // a flatter box is padded to 4:1, so no side is a sliver
-constexpr double kMarginFraction = 0.04; // empty border around the material, of the longer side
+constexpr double kFarM = 1e6;  // a coordinate beyond 1000 km is garbage from a blown-up run
+constexpr double kPlotLongSidePx = 800;   // the longer side of the plot area
+constexpr double kMaxAspect = 4;          // a flatter box is padded to 4:1, so no side is a sliver
+constexpr double kMarginFraction = 0.04;  // empty border around the material, of the longer side
 constexpr double kQuantaPerPicture = 5000;  // coordinate rounding: 1/5000 of the longer side
 constexpr double kLeftPx = 72, kTopPx = 64, kBottomPx = 58, kGapPx = 28, kLegendPx = 260;
 
@@ -47,7 +48,9 @@ constexpr int kPaletteSize = static_cast<int>(std::size(kPalette));
 constexpr double kEdgeShade = 0.7;      // element edges: a little darker than the fill
 constexpr double kOutlineShade = 0.42;  // particle outlines: much darker, to tell them apart
 
-Rgb part_colour(int part) { return kPalette[((part % kPaletteSize) + kPaletteSize) % kPaletteSize]; }
+Rgb part_colour(int part) {
+  return kPalette[((part % kPaletteSize) + kPaletteSize) % kPaletteSize];
+}
 
 std::string hex(Rgb c, double shade = 1.0) {
   char buf[8];
@@ -60,11 +63,20 @@ std::string xml_escape(std::string_view text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -74,7 +86,8 @@ std::string xml_escape(std::string_view text) {
 // "1.5", "-3", "0" (never "-0").
 void append_fixed(std::string& out, double value, int decimals) {
   char buf[400];  // enough for any finite double in fixed notation
-  const auto result = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::fixed, decimals);
+  const auto result =
+      std::to_chars(buf, buf + sizeof buf, value, std::chars_format::fixed, decimals);
   const char* end = result.ptr;
   if (decimals > 0) {
     while (end[-1] == '0') --end;
@@ -114,7 +127,9 @@ double nice_floor(double limit) {
   return (f >= 5 ? 5 : f >= 2 ? 2 : 1) * magnitude;
 }
 
-int decimals_for(double step) { return std::clamp(static_cast<int>(-std::floor(std::log10(step) + 1e-9)), 0, 6); }
+int decimals_for(double step) {
+  return std::clamp(static_cast<int>(-std::floor(std::log10(step) + 1e-9)), 0, 6);
+}
 
 std::string time_label(double time_us) {
   if (!std::isfinite(time_us)) return "";
@@ -124,47 +139,56 @@ std::string time_label(double time_us) {
   return "t = " + value + " \u00b5s " + (time_us > 0 ? "after" : "before") + " impact";
 }
 
+// Finite and not absurdly far (NaN compares false): safe to fit a box to and to print.
+bool usable(double metres) { return std::abs(metres) < kFarM; }
+
 // What gets drawn of one origin part.
 struct PartLayer {
   std::vector<int> elements, particles;
 };
 
-}  // namespace
+// What of the view gets drawn, sorted by origin part, and how far it reaches (mm).
+struct Contents {
+  std::map<int, PartLayer> layers;  // every named part, and any other part index that occurs
+  int drawn_elements = 0, drawn_particles = 0, skipped_elements = 0, skipped_particles = 0;
+  double mean_element_mm = 0, mean_radius_mm = 0;  // sqrt(area) of elements, particle radius
+  double r_max = 0, z_min = INFINITY, z_max = -INFINITY;
+};
 
-std::string section_svg(const SectionView& view) {
-  if (view.num_elems > 0 && (view.connectivity == nullptr || view.r == nullptr || view.z == nullptr)) {
+Contents sort_contents(const SectionView& view) {
+  if (view.num_elems > 0 &&
+      (view.connectivity == nullptr || view.r == nullptr || view.z == nullptr)) {
     throw std::runtime_error("section_svg: " + std::to_string(view.num_elems) +
                              " elements but no connectivity or node coordinates");
   }
-  if (view.num_particles > 0 &&
-      (view.particle_r == nullptr || view.particle_z == nullptr || view.particle_radius == nullptr)) {
+  if (view.num_particles > 0 && (view.particle_r == nullptr || view.particle_z == nullptr ||
+                                 view.particle_radius == nullptr)) {
     throw std::runtime_error("section_svg: " + std::to_string(view.num_particles) +
                              " particles but no centres or radii");
   }
-
-  // Sort what is drawable into parts; fit the box (mm) to it.
-  std::map<int, PartLayer> layers;
-  for (int p = 0; p < static_cast<int>(view.part_names.size()); ++p) layers[p];
-  int skipped_elements = 0, skipped_particles = 0;
-  double r_max = 0, z_min = INFINITY, z_max = -INFINITY, sum_size = 0;
-  auto include = [&](double r, double z, double reach) {
-    r_max = std::max(r_max, std::abs(r) + reach);
-    z_min = std::min(z_min, z - reach);
-    z_max = std::max(z_max, z + reach);
+  Contents c;
+  for (int p = 0; p < static_cast<int>(view.part_names.size()); ++p) c.layers[p];
+  auto include = [&c](double r_mm, double z_mm, double reach_mm) {
+    c.r_max = std::max(c.r_max, std::abs(r_mm) + reach_mm);
+    c.z_min = std::min(c.z_min, z_mm - reach_mm);
+    c.z_max = std::max(c.z_max, z_mm + reach_mm);
   };
+  double sum_size = 0, sum_radius = 0;
   for (int e = 0; e < view.num_elems; ++e) {
     const int* nodes = view.connectivity + 4 * static_cast<std::size_t>(e);
     for (int k = 0; k < 4; ++k) {
       if (nodes[k] < 0 || nodes[k] >= view.num_nodes) {
         throw std::runtime_error("section_svg: element " + std::to_string(e) + " names node " +
-                                 std::to_string(nodes[k]) + " of " + std::to_string(view.num_nodes));
+                                 std::to_string(nodes[k]) + " of " +
+                                 std::to_string(view.num_nodes));
       }
     }
     if (view.alive != nullptr && view.alive[e] == 0) continue;
     bool finite = true;
-    for (int k = 0; k < 4; ++k) finite = finite && std::isfinite(view.r[nodes[k]]) && std::isfinite(view.z[nodes[k]]);
+    for (int k = 0; k < 4; ++k)
+      finite = finite && usable(view.r[nodes[k]]) && usable(view.z[nodes[k]]);
     if (!finite) {
-      ++skipped_elements;
+      ++c.skipped_elements;
       continue;
     }
     double area2 = 0;  // shoelace, twice the signed area
@@ -174,30 +198,36 @@ std::string section_svg(const SectionView& view) {
       include(view.r[a] * kMmPerM, view.z[a] * kMmPerM, 0);
     }
     sum_size += std::sqrt(0.5 * std::abs(area2)) * kMmPerM;
-    layers[view.elem_part != nullptr ? view.elem_part[e] : 0].elements.push_back(e);
+    c.layers[view.elem_part != nullptr ? view.elem_part[e] : 0].elements.push_back(e);
+    ++c.drawn_elements;
   }
-  double sum_radius = 0;
   for (int i = 0; i < view.num_particles; ++i) {
     const double r = view.particle_r[i], z = view.particle_z[i], radius = view.particle_radius[i];
-    if (!std::isfinite(r) || !std::isfinite(z) || !std::isfinite(radius) || radius < 0) {
-      ++skipped_particles;
+    if (!usable(r) || !usable(z) || !usable(radius) || radius < 0) {
+      ++c.skipped_particles;
       continue;
     }
     include(r * kMmPerM, z * kMmPerM, radius * kMmPerM);
     sum_radius += radius * kMmPerM;
-    layers[view.particle_part != nullptr ? view.particle_part[i] : 0].particles.push_back(i);
+    c.layers[view.particle_part != nullptr ? view.particle_part[i] : 0].particles.push_back(i);
+    ++c.drawn_particles;
   }
-  const int drawn_elements = [&] {
-    int n = 0;
-    for (const auto& [part, layer] : layers) n += static_cast<int>(layer.elements.size());
-    return n;
-  }();
-  const int drawn_particles = [&] {
-    int n = 0;
-    for (const auto& [part, layer] : layers) n += static_cast<int>(layer.particles.size());
-    return n;
-  }();
+  if (c.drawn_elements > 0) c.mean_element_mm = sum_size / c.drawn_elements;
+  if (c.drawn_particles > 0) c.mean_radius_mm = sum_radius / c.drawn_particles;
+  return c;
+}
 
+// The plotted box (mm, symmetric about the axis) and where it sits on the page (px).
+struct Frame {
+  double r_max, z_min, z_max, width, height;
+  double scale;                     // px per mm
+  double x0, y0;                    // page position of r = 0, z = 0
+  double left, top, right, bottom;  // the plot area
+  int decimals;                     // of coordinates in mm
+};
+
+Frame fit_frame(const Contents& c) {
+  double r_max = c.r_max, z_min = c.z_min, z_max = c.z_max;
   if (!(z_max >= z_min)) {  // nothing to draw: a 2 mm square about the origin
     r_max = 1;
     z_min = -1;
@@ -205,8 +235,8 @@ std::string section_svg(const SectionView& view) {
   }
   double width = 2 * r_max, height = z_max - z_min;
   if (width <= 0 && height <= 0) width = height = 1;  // a single point
-  double extent = std::max(width, height);
-  if (width < extent / kMaxAspect) width = extent / kMaxAspect;
+  const double extent = std::max(width, height);
+  width = std::max(width, extent / kMaxAspect);
   if (height < extent / kMaxAspect) {
     const double mid = 0.5 * (z_min + z_max);
     height = extent / kMaxAspect;
@@ -214,79 +244,71 @@ std::string section_svg(const SectionView& view) {
     z_max = mid + 0.5 * height;
   }
   const double margin = kMarginFraction * extent;
-  r_max = 0.5 * width + margin;
-  z_min -= margin;
-  z_max += margin;
-  width = 2 * r_max;
-  height = z_max - z_min;
-  extent = std::max(width, height);
+  Frame f;
+  f.r_max = 0.5 * width + margin;
+  f.z_min = z_min - margin;
+  f.z_max = z_max + margin;
+  f.width = 2 * f.r_max;
+  f.height = f.z_max - f.z_min;
+  const double longer = std::max(f.width, f.height);
+  f.scale = kPlotLongSidePx / longer;
+  f.left = kLeftPx;
+  f.top = kTopPx;
+  f.right = f.left + f.scale * f.width;
+  f.bottom = f.top + f.scale * f.height;
+  f.x0 = 0.5 * (f.left + f.right);
+  f.y0 = f.top + f.scale * f.z_max;
+  f.decimals = decimals_for(longer / kQuantaPerPicture);
+  return f;
+}
 
-  const double scale = kPlotLongSidePx / extent;  // px per mm
-  const double plot_w = scale * width, plot_h = scale * height;
-  const int coord_decimals = decimals_for(extent / kQuantaPerPicture);
-  const double quantum = std::pow(10.0, -coord_decimals);
-  const double x0 = kLeftPx + 0.5 * plot_w;  // page x of the axis
-  const double y0 = kTopPx + scale * z_max;  // page y of z = 0
-  const double plot_bottom = kTopPx + plot_h, plot_right = kLeftPx + plot_w;
-
-  const int legend_rows = static_cast<int>(layers.size());
-  const double legend_h = 2 * 24 + 16 + legend_rows * 38 + 70 + (skipped_elements + skipped_particles > 0 ? 40 : 0);
-  const double page_w = plot_right + kGapPx + kLegendPx;
-  const double page_h = kTopPx + std::max(plot_h, legend_h) + kBottomPx;
-
+// The material in mm under one matrix (z up): the right half (r >= 0) drawn once, per part one
+// styled group of elements and then one of particles (so particles lie over the elements), and
+// the left half as its mirror image.
+void append_material(std::string& out, const SectionView& view, const Contents& c, const Frame& f) {
   // Hairline edges scale with the elements (a fine mesh would be all edge otherwise); particle
   // outlines are heavier, so debris reads as dots next to the continuous elements.
-  const double element_px = drawn_elements > 0 ? scale * sum_size / drawn_elements : 10;
-  const double particle_px = drawn_particles > 0 ? scale * sum_radius / drawn_particles : 2;
-  const double edge_mm = std::clamp(0.08 * element_px, 0.05, 0.4) / scale;
-  const double outline_mm = std::clamp(0.3 * particle_px, 0.15, 1.0) / scale;
+  const double element_px = c.drawn_elements > 0 ? f.scale * c.mean_element_mm : 10;
+  const double particle_px = c.drawn_particles > 0 ? f.scale * c.mean_radius_mm : 2;
+  const double edge_mm = std::clamp(0.08 * element_px, 0.05, 0.4) / f.scale;
+  const double outline_mm = std::clamp(0.3 * particle_px, 0.15, 1.0) / f.scale;
+  const double quantum = std::pow(10.0, -f.decimals);  // so that no particle rounds to nothing
 
-  std::string out;
-  out.reserve(static_cast<std::size_t>(drawn_elements) * 80 + static_cast<std::size_t>(drawn_particles) * 48 + 8192);
-  const std::string title = view.title.empty() ? std::string("hvi section") : view.title;
-  out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" version=\"1.1\"";
-  out += " width=\"" + px(page_w) + "\" height=\"" + px(page_h) + "\" viewBox=\"0 0 " + px(page_w) + " " + px(page_h) + "\"";
-  out += " font-family=\"DejaVu Sans, Arial, Helvetica, sans-serif\" font-size=\"13\">\n";
-  out += "<title>" + xml_escape(title) + "</title>\n";
-  out += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
-  out += "<text x=\"" + px(kLeftPx) + "\" y=\"26\" font-size=\"17\" font-weight=\"bold\">" + xml_escape(title) + "</text>\n";
-  const std::string when = time_label(view.time_us);
-  if (!when.empty()) out += "<text x=\"" + px(kLeftPx) + "\" y=\"48\">" + when + "</text>\n";
-
-  // The material: right half (r >= 0) drawn once, the left half its mirror image.
-  out += "<g transform=\"matrix(" + sig(scale) + " 0 0 " + sig(-scale) + " " + px(x0) + " " + px(y0) + ")\">\n";
+  out += "<g transform=\"matrix(" + sig(f.scale) + " 0 0 " + sig(-f.scale) + " " + px(f.x0) + " " +
+         px(f.y0) + ")\">\n";
   out += "<g id=\"section-half\">\n";
-  for (const auto& [part, layer] : layers) {
+  for (const auto& [part, layer] : c.layers) {
     if (layer.elements.empty()) continue;
     const Rgb colour = part_colour(part);
-    out += "<g class=\"elements part-" + std::to_string(part) + "\" fill=\"" + hex(colour) + "\" stroke=\"" +
-           hex(colour, kEdgeShade) + "\" stroke-width=\"" + sig(edge_mm) + "\" stroke-linejoin=\"round\">\n";
+    out += "<g class=\"elements part-" + std::to_string(part) + "\" fill=\"" + hex(colour) +
+           "\" stroke=\"" + hex(colour, kEdgeShade) + "\" stroke-width=\"" + sig(edge_mm) +
+           "\" stroke-linejoin=\"round\">\n";
     for (int e : layer.elements) {
       const int* nodes = view.connectivity + 4 * static_cast<std::size_t>(e);
       out += "<polygon points=\"";
       for (int k = 0; k < 4; ++k) {
         if (k > 0) out += ' ';
-        append_fixed(out, view.r[nodes[k]] * kMmPerM, coord_decimals);
+        append_fixed(out, view.r[nodes[k]] * kMmPerM, f.decimals);
         out += ',';
-        append_fixed(out, view.z[nodes[k]] * kMmPerM, coord_decimals);
+        append_fixed(out, view.z[nodes[k]] * kMmPerM, f.decimals);
       }
       out += "\"/>\n";
     }
     out += "</g>\n";
   }
-  for (const auto& [part, layer] : layers) {  // particles over the elements
+  for (const auto& [part, layer] : c.layers) {
     if (layer.particles.empty()) continue;
     const Rgb colour = part_colour(part);
-    out += "<g class=\"particles part-" + std::to_string(part) + "\" fill=\"" + hex(colour) + "\" stroke=\"" +
-           hex(colour, kOutlineShade) + "\" stroke-width=\"" + sig(outline_mm) + "\">\n";
+    out += "<g class=\"particles part-" + std::to_string(part) + "\" fill=\"" + hex(colour) +
+           "\" stroke=\"" + hex(colour, kOutlineShade) + "\" stroke-width=\"" + sig(outline_mm) +
+           "\">\n";
     for (int i : layer.particles) {
       out += "<circle cx=\"";
-      append_fixed(out, view.particle_r[i] * kMmPerM, coord_decimals);
+      append_fixed(out, view.particle_r[i] * kMmPerM, f.decimals);
       out += "\" cy=\"";
-      append_fixed(out, view.particle_z[i] * kMmPerM, coord_decimals);
+      append_fixed(out, view.particle_z[i] * kMmPerM, f.decimals);
       out += "\" r=\"";
-      append_fixed(out, std::max(view.particle_radius[i] * kMmPerM, quantum), coord_decimals);
+      append_fixed(out, std::max(view.particle_radius[i] * kMmPerM, quantum), f.decimals);
       out += "\"/>\n";
     }
     out += "</g>\n";
@@ -294,77 +316,141 @@ std::string section_svg(const SectionView& view) {
   out += "</g>\n";
   out += "<use xlink:href=\"#section-half\" transform=\"scale(-1 1)\"/>\n";
   out += "</g>\n";
+}
 
-  // Frame, symmetry axis, ticks and axis labels.
+// Frame, 1-2-5 ticks in mm on r (signed: the left half is the mirror) and z, axis labels.
+void append_axes(std::string& out, const Frame& f) {
   out += "<g fill=\"none\" stroke=\"#333333\" stroke-width=\"1\">\n";
-  out += "<rect x=\"" + px(kLeftPx) + "\" y=\"" + px(kTopPx) + "\" width=\"" + px(plot_w) + "\" height=\"" + px(plot_h) + "\"/>\n";
-  out += "<line x1=\"" + px(x0) + "\" y1=\"" + px(kTopPx) + "\" x2=\"" + px(x0) + "\" y2=\"" + px(plot_bottom) +
-         "\" stroke=\"#888888\" stroke-width=\"0.8\" stroke-dasharray=\"8 3 2 3\"/>\n";
-  const double r_step = nice_step(width, 8), z_step = nice_step(height, 8);
-  std::string labels;
+  out += "<rect x=\"" + px(f.left) + "\" y=\"" + px(f.top) + "\" width=\"" + px(f.right - f.left) +
+         "\" height=\"" + px(f.bottom - f.top) + "\"/>\n";
+  const double r_step = nice_step(f.width, 8), z_step = nice_step(f.height, 8);
   const int r_decimals = decimals_for(r_step), z_decimals = decimals_for(z_step);
-  for (double k = std::ceil(-r_max / r_step); k * r_step <= r_max + 1e-9 * r_step; ++k) {
-    const double x = x0 + scale * k * r_step;
-    out += "<line x1=\"" + px(x) + "\" y1=\"" + px(plot_bottom) + "\" x2=\"" + px(x) + "\" y2=\"" + px(plot_bottom + 5) + "\"/>\n";
-    labels += "<text x=\"" + px(x) + "\" y=\"" + px(plot_bottom + 19) + "\" text-anchor=\"middle\">" +
+  std::string labels;
+  for (double k = std::ceil(-f.r_max / r_step); k * r_step <= f.r_max + 1e-9 * r_step; ++k) {
+    const double x = f.x0 + f.scale * k * r_step;
+    out += "<line x1=\"" + px(x) + "\" y1=\"" + px(f.bottom) + "\" x2=\"" + px(x) + "\" y2=\"" +
+           px(f.bottom + 5) + "\"/>\n";
+    labels += "<text x=\"" + px(x) + "\" y=\"" + px(f.bottom + 19) + "\" text-anchor=\"middle\">" +
               fixed(k * r_step, r_decimals) + "</text>\n";
   }
-  for (double k = std::ceil(z_min / z_step); k * z_step <= z_max + 1e-9 * z_step; ++k) {
-    const double y = y0 - scale * k * z_step;
-    out += "<line x1=\"" + px(kLeftPx - 5) + "\" y1=\"" + px(y) + "\" x2=\"" + px(kLeftPx) + "\" y2=\"" + px(y) + "\"/>\n";
-    labels += "<text x=\"" + px(kLeftPx - 8) + "\" y=\"" + px(y + 4.5) + "\" text-anchor=\"end\">" +
+  for (double k = std::ceil(f.z_min / z_step); k * z_step <= f.z_max + 1e-9 * z_step; ++k) {
+    const double y = f.y0 - f.scale * k * z_step;
+    out += "<line x1=\"" + px(f.left - 5) + "\" y1=\"" + px(y) + "\" x2=\"" + px(f.left) +
+           "\" y2=\"" + px(y) + "\"/>\n";
+    labels += "<text x=\"" + px(f.left - 8) + "\" y=\"" + px(y + 4.5) + "\" text-anchor=\"end\">" +
               fixed(k * z_step, z_decimals) + "</text>\n";
   }
   out += "</g>\n<g fill=\"#333333\">\n" + labels;
-  out += "<text x=\"" + px(x0) + "\" y=\"" + px(plot_bottom + 42) + "\" text-anchor=\"middle\">r (mm), mirrored about the axis</text>\n";
-  out += "<text transform=\"translate(16 " + px(kTopPx + 0.5 * plot_h) + ") rotate(-90)\" text-anchor=\"middle\">z (mm)</text>\n";
+  out += "<text x=\"" + px(f.x0) + "\" y=\"" + px(f.bottom + 42) +
+         "\" text-anchor=\"middle\">r (mm), mirrored about the axis</text>\n";
+  out += "<text transform=\"translate(16 " + px(0.5 * (f.top + f.bottom)) +
+         ") rotate(-90)\" text-anchor=\"middle\">z (mm)</text>\n";
   out += "</g>\n";
+}
 
-  // Legend: what the shapes mean, then one row per part, the scale bar and any notes.
-  const double lx = plot_right + kGapPx;
-  double ly = kTopPx + 4;
-  out += "<g class=\"legend\">\n";
-  auto swatches = [&](double y, const std::string& fill, const std::string& edge, const std::string& outline, bool square,
-                      bool circle) {
-    if (square) out += "<rect x=\"" + px(lx) + "\" y=\"" + px(y - 11) + "\" width=\"14\" height=\"14\" fill=\"" + fill +
-                       "\" stroke=\"" + edge + "\" stroke-width=\"0.8\"/>\n";
-    if (circle) out += "<circle cx=\"" + px(lx + 27) + "\" cy=\"" + px(y - 4) + "\" r=\"6\" fill=\"" + fill + "\" stroke=\"" +
-                       outline + "\" stroke-width=\"1.6\"/>\n";
+// Height of the legend column, px (the page is at least this tall).
+double legend_height(const Contents& c) {
+  const bool note = c.skipped_elements + c.skipped_particles > 0;
+  return 2 * 24 + 16 + 38 * static_cast<double>(c.layers.size()) + 70 + (note ? 40 : 0);
+}
+
+// Legend column right of the plot: what the shapes mean, one row per part (colour, name,
+// counts), the scale bar, and a note of anything left out.
+void append_legend(std::string& out, const SectionView& view, const Contents& c, const Frame& f) {
+  const double lx = f.right + kGapPx;
+  double ly = f.top + 4;
+  auto swatches = [&](double y, Rgb colour, bool square, bool circle) {
+    if (square)
+      out += "<rect x=\"" + px(lx) + "\" y=\"" + px(y - 11) +
+             "\" width=\"14\" height=\"14\" fill=\"" + hex(colour) + "\" stroke=\"" +
+             hex(colour, kEdgeShade) + "\" stroke-width=\"0.8\"/>\n";
+    if (circle)
+      out += "<circle cx=\"" + px(lx + 27) + "\" cy=\"" + px(y - 4) + "\" r=\"6\" fill=\"" +
+             hex(colour) + "\" stroke=\"" + hex(colour, kOutlineShade) +
+             "\" stroke-width=\"1.6\"/>\n";
   };
+  auto text = [&](double y, const std::string& words, const char* style = "") {
+    out +=
+        "<text x=\"" + px(lx + 42) + "\" y=\"" + px(y) + "\"" + style + ">" + words + "</text>\n";
+  };
+  out += "<g class=\"legend\">\n";
   const Rgb key{0xc0, 0xc0, 0xc0};
-  swatches(ly + 12, hex(key), hex(key, kEdgeShade), hex(key, kOutlineShade), true, false);
-  out += "<text x=\"" + px(lx + 42) + "\" y=\"" + px(ly + 12) + "\">element (filled quad)</text>\n";
-  swatches(ly + 36, hex(key), hex(key, kEdgeShade), hex(key, kOutlineShade), false, true);
-  out += "<text x=\"" + px(lx + 42) + "\" y=\"" + px(ly + 36) + "\">particle (dark outline)</text>\n";
+  swatches(ly + 12, key, true, false);
+  text(ly + 12, "element (filled quad)");
+  swatches(ly + 36, key, false, true);
+  text(ly + 36, "particle (dark outline)");
   ly += 2 * 24 + 16;
-  for (const auto& [part, layer] : layers) {
-    const Rgb colour = part_colour(part);
-    const std::string name = part >= 0 && part < static_cast<int>(view.part_names.size()) && !view.part_names[part].empty()
-                                 ? view.part_names[part]
-                                 : "part " + std::to_string(part);
-    swatches(ly + 12, hex(colour), hex(colour, kEdgeShade), hex(colour, kOutlineShade), true, true);
-    out += "<text x=\"" + px(lx + 42) + "\" y=\"" + px(ly + 12) + "\">" + xml_escape(name) + "</text>\n";
-    out += "<text x=\"" + px(lx + 42) + "\" y=\"" + px(ly + 27) + "\" font-size=\"11\" fill=\"#666666\">" +
-           std::to_string(layer.elements.size()) + " elements, " + std::to_string(layer.particles.size()) +
-           " particles</text>\n";
+  for (const auto& [part, layer] : c.layers) {
+    const bool named = part >= 0 && part < static_cast<int>(view.part_names.size()) &&
+                       !view.part_names[part].empty();
+    swatches(ly + 12, part_colour(part), true, true);
+    text(ly + 12, xml_escape(named ? view.part_names[part] : "part " + std::to_string(part)));
+    text(ly + 27,
+         std::to_string(layer.elements.size()) + " elements, " +
+             std::to_string(layer.particles.size()) + " particles",
+         " font-size=\"11\" fill=\"#666666\"");
     ly += 38;
   }
-  const double bar_mm = nice_floor(std::min(0.3 * width, (kLegendPx - 60) / scale));
-  const double bar_px = bar_mm * scale;
+
+  const double bar_mm = nice_floor(std::min(0.3 * f.width, (kLegendPx - 60) / f.scale));
+  const double bar_px = bar_mm * f.scale;
   ly += 24;
   out += "<g fill=\"#222222\" stroke=\"none\">\n";
-  out += "<rect x=\"" + px(lx) + "\" y=\"" + px(ly) + "\" width=\"" + px(bar_px) + "\" height=\"5\"/>\n";
+  out += "<rect x=\"" + px(lx) + "\" y=\"" + px(ly) + "\" width=\"" + px(bar_px) +
+         "\" height=\"5\"/>\n";
   out += "<rect x=\"" + px(lx) + "\" y=\"" + px(ly - 4) + "\" width=\"1.2\" height=\"13\"/>\n";
-  out += "<rect x=\"" + px(lx + bar_px - 1.2) + "\" y=\"" + px(ly - 4) + "\" width=\"1.2\" height=\"13\"/>\n";
-  out += "<text x=\"" + px(lx + bar_px + 8) + "\" y=\"" + px(ly + 7) + "\">" + fixed(bar_mm, decimals_for(bar_mm)) + " mm</text>\n";
+  out += "<rect x=\"" + px(lx + bar_px - 1.2) + "\" y=\"" + px(ly - 4) +
+         "\" width=\"1.2\" height=\"13\"/>\n";
+  out += "<text x=\"" + px(lx + bar_px + 8) + "\" y=\"" + px(ly + 7) + "\">" +
+         fixed(bar_mm, decimals_for(bar_mm)) + " mm</text>\n";
   out += "</g>\n";
   ly += 30;
-  if (skipped_elements + skipped_particles > 0) {
-    out += "<text x=\"" + px(lx) + "\" y=\"" + px(ly + 12) + "\" font-size=\"11\" fill=\"#b00000\">not drawn (non-finite position):</text>\n";
-    out += "<text x=\"" + px(lx) + "\" y=\"" + px(ly + 27) + "\" font-size=\"11\" fill=\"#b00000\">" +
-           std::to_string(skipped_elements) + " elements, " + std::to_string(skipped_particles) + " particles</text>\n";
+
+  if (c.skipped_elements + c.skipped_particles > 0) {
+    const char* warn = "\" font-size=\"11\" fill=\"#b00000\">";
+    out += "<text x=\"" + px(lx) + "\" y=\"" + px(ly + 12) + warn +
+           "not drawn (non-finite or far-off position):</text>\n";
+    out += "<text x=\"" + px(lx) + "\" y=\"" + px(ly + 27) + warn +
+           std::to_string(c.skipped_elements) + " elements, " +
+           std::to_string(c.skipped_particles) + " particles</text>\n";
   }
-  out += "</g>\n</svg>\n";
+  out += "</g>\n";
+}
+
+}  // namespace
+
+std::string section_svg(const SectionView& view) {
+  const Contents contents = sort_contents(view);
+  const Frame frame = fit_frame(contents);
+  const double page_w = frame.right + kGapPx + kLegendPx;
+  const double page_h =
+      frame.top + std::max(frame.bottom - frame.top, legend_height(contents)) + kBottomPx;
+  const std::string title = view.title.empty() ? std::string("hvi section") : view.title;
+
+  std::string out;
+  out.reserve(static_cast<std::size_t>(contents.drawn_elements) * 80 +
+              static_cast<std::size_t>(contents.drawn_particles) * 48 + 8192);
+  out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  out +=
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" "
+      "version=\"1.1\"";
+  out += " width=\"" + px(page_w) + "\" height=\"" + px(page_h) + "\" viewBox=\"0 0 " + px(page_w) +
+         " " + px(page_h) + "\"";
+  out += " font-family=\"DejaVu Sans, Arial, Helvetica, sans-serif\" font-size=\"13\">\n";
+  out += "<title>" + xml_escape(title) + "</title>\n";
+  out += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
+  out += "<text x=\"" + px(frame.left) + "\" y=\"26\" font-size=\"17\" font-weight=\"bold\">" +
+         xml_escape(title) + "</text>\n";
+  const std::string when = time_label(view.time_us);
+  if (!when.empty()) out += "<text x=\"" + px(frame.left) + "\" y=\"48\">" + when + "</text>\n";
+  // The symmetry axis, under the material.
+  out += "<line x1=\"" + px(frame.x0) + "\" y1=\"" + px(frame.top) + "\" x2=\"" + px(frame.x0) +
+         "\" y2=\"" + px(frame.bottom) +
+         "\" stroke=\"#999999\" stroke-width=\"0.8\" stroke-dasharray=\"8 3 2 3\"/>\n";
+  append_material(out, view, contents, frame);
+  append_axes(out, frame);
+  append_legend(out, view, contents, frame);
+  out += "</svg>\n";
   return out;
 }
 

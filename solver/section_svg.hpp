@@ -12,8 +12,9 @@
 // the picture (0.01 mm for a 50 mm cloud). About 100 bytes per element and particle: ~10 MB for
 // 100k elements and 50k particles.
 //
-// Elements or particles with a non-finite coordinate (or radius) are left out and counted in a
-// note on the picture; dead elements are not drawn.
+// Elements or particles with a non-finite coordinate or radius (or one beyond 1000 km: garbage
+// from a run that blew up) are left out and counted in a note on the picture; dead elements are
+// not drawn.
 #include <string>
 
 #include "section_view.hpp"

@@ -13,6 +13,7 @@
 #include "field_writer.hpp"
 #include "measurements.hpp"
 #include "mesher.hpp"
+#include "section_svg.hpp"
 
 namespace hvi {
 
@@ -95,7 +96,8 @@ void Simulation::initialise() {
     for (int n : elems_.nodes[e]) node_live_elems_[n]++;
   converted_by_part_.assign(scene_.parts.size(), {0.0, 0.0, 0.0});
   contact_ = std::make_unique<PenaltyContact>(nodes_, elems_, static_cast<int>(scene_.parts.size()),
-                                              scene_.solver.contact_penalty);
+                                              scene_.solver.contact_penalty, scene_.solver.contact_damping,
+                                              scene_.solver.contact_closing_fraction);
   ParticleContactParams pc;
   pc.penalty_scale = scene_.solver.contact_penalty;
   pc.friction = scene_.solver.friction;
@@ -399,7 +401,15 @@ double Simulation::update_elems(double dt) {
     const double k = eos_bulk_stiffness(model.eos, mu, pu.energy / v0, pu.pressure);
     const double c = std::sqrt(k / model.density0 + 4.0 / 3.0 * model.shear_modulus / rho);
     elems_.sound_speed[e] = c;
-    dt_min = std::min(dt_min, element_time_step(viscosity_, length, c, trace));
+    const double dt_e = element_time_step(viscosity_, length, c, trace);
+    if (failure && dt_e < erosion_dt_) {
+      // An element crushed so far that its own step would stall the run leaves the mesh as a
+      // particle (LS-DYNA's TSMIN erosion; issue 6), counted with the distortion conversions.
+      failed_.push_back(e);
+      failed_mode_.push_back(FailureMode::none);
+      continue;
+    }
+    dt_min = std::min(dt_min, dt_e);
   }
   // Kinetic energy is known at n+1/2, internal energy at n+1: the ledger pairs it with the
   // mean of the internal energies at n and n+1 (otherwise a phase error of dt/2 times the power).
@@ -435,26 +445,68 @@ void Simulation::record_history(double t, double dt) {
 }
 
 void Simulation::write_snapshot(double t) {
-  if (!writer_) return;
-  const int ne = elems_.size();
-  std::vector<double> vm(ne), rho(ne), pressure(ne);
-  for (int e = 0; e < ne; ++e) {
-    vm[e] = von_mises(elems_.s_rr[e], elems_.s_zz[e], elems_.s_tt[e], elems_.s_rz[e]);
-    rho[e] = elems_.mass[e] / elems_.volume[e];
+  if (writer_) {
+    const int ne = elems_.size();
+    std::vector<double> vm(ne), rho(ne);
+    std::vector<int> alive(elems_.alive.begin(), elems_.alive.end());
+    for (int e = 0; e < ne; ++e) {
+      vm[e] = von_mises(elems_.s_rr[e], elems_.s_zz[e], elems_.s_tt[e], elems_.s_rz[e]);
+      rho[e] = elems_.mass[e] / elems_.volume[e];
+    }
+    std::vector<int> mode(particles_.mode.size());
+    for (std::size_t i = 0; i < mode.size(); ++i) mode[i] = static_cast<int>(particles_.mode[i]);
+    SnapshotView view;
+    view.time = t;
+    view.num_nodes = nodes_.size();
+    view.r = nodes_.r.data(); view.z = nodes_.z.data();
+    view.vr = nodes_.vr.data(); view.vz = nodes_.vz.data();
+    view.num_elems = ne;
+    view.connectivity = elems_.nodes.front().data();
+    view.alive = alive.data();
+    view.element_fields = {{"pressure_pa", elems_.pressure.data()},
+                           {"von_mises_pa", vm.data()},
+                           {"plastic_strain", elems_.plastic_strain.data()},
+                           {"temperature_k", elems_.temperature.data()},
+                           {"damage", elems_.damage.data()},
+                           {"density_kg_m3", rho.data()}};
+    const ParticleStore& P = particles_;
+    view.num_particles = P.size();
+    if (P.size() > 0) {
+      view.particle_r = P.r.data(); view.particle_z = P.z.data();
+      view.particle_vr = P.vr.data(); view.particle_vz = P.vz.data();
+      view.particle_radius = P.radius.data(); view.particle_mass = P.mass.data();
+      view.particle_part = P.part.data(); view.particle_mode = mode.data();
+      view.particle_temperature = P.temperature.data();
+    }
+    writer_->write_snapshot(view);
   }
-  SnapshotView view;
-  view.time = t;
-  view.num_nodes = nodes_.size();
-  view.r = nodes_.r.data(); view.z = nodes_.z.data();
-  view.vr = nodes_.vr.data(); view.vz = nodes_.vz.data();
-  view.num_elems = ne;
-  view.connectivity = elems_.nodes.front().data();
-  view.element_fields = {{"pressure_pa", elems_.pressure.data()},
-                         {"von_mises_pa", vm.data()},
-                         {"plastic_strain", elems_.plastic_strain.data()},
-                         {"temperature_k", elems_.temperature.data()},
-                         {"density_kg_m3", rho.data()}};
-  writer_->write_snapshot(view);
+  if (!options_.output_dir.empty() && scene_.output.pictures) write_picture(t);
+}
+
+SectionView Simulation::section_view(double t) const {
+  SectionView v;
+  v.time_us = (t - t_impact_) * 1e6;
+  v.title = scene_.name;
+  for (const auto& p : scene_.parts) v.part_names.push_back(p.name);
+  v.num_nodes = nodes_.size();
+  v.r = nodes_.r.data(); v.z = nodes_.z.data();
+  v.num_elems = elems_.size();
+  v.connectivity = elems_.nodes.front().data();
+  v.alive = elems_.alive.data();
+  v.elem_part = elems_.part.data();
+  v.num_particles = particles_.size();
+  v.particle_r = particles_.r.data(); v.particle_z = particles_.z.data();
+  v.particle_radius = particles_.radius.data();
+  v.particle_part = particles_.part.data();
+  return v;
+}
+
+void Simulation::write_picture(double t) {
+  // The r–z section mirrored to a side view, like the flash radiographs of the experiments.
+  const double t_us = (t - t_impact_) * 1e6;
+  char name[64];
+  std::snprintf(name, sizeof name, "section_%02d_%+.1fus.svg", picture_count_++, t_us);
+  write_section_svg(section_view(t), (std::filesystem::path(options_.output_dir) / name).string());
 }
 
 void Simulation::begin() {
@@ -469,8 +521,8 @@ void Simulation::begin() {
   for (double s : scene_.time.snapshots) snapshot_times_.push_back(std::max(0.0, t_impact_ + s));
   std::sort(snapshot_times_.begin(), snapshot_times_.end());
 
-  if (!options_.output_dir.empty()) {
-    std::filesystem::create_directories(options_.output_dir);
+  if (!options_.output_dir.empty()) std::filesystem::create_directories(options_.output_dir);
+  if (!options_.output_dir.empty() && scene_.output.hdf5) {
     result_.hdf5_path = (std::filesystem::path(options_.output_dir) / "run.h5").string();
     writer_ = std::make_unique<FieldWriter>(result_.hdf5_path, elems_.part.data(), elems_.size());
   }
@@ -487,6 +539,7 @@ void Simulation::begin() {
 
   dt_ = std::min(sp.cfl_safety * initial_time_step(), contact_->time_step_limit(nodes_, sp.contact_closing_fraction));
   dt_first_ = min_dt_ = dt_;
+  erosion_dt_ = sp.erosion_dt_ratio * initial_time_step();
   record_history(t_, dt_);
   write_due_snapshots();
   last_progress_ = loop_start_ = Clock::now();
@@ -521,11 +574,15 @@ bool Simulation::step() {
   convert_failed_elems();
 
   // Time-step control: the stiffest element and the contact closing-speed limits (SPEC §1, §9).
-  const double dt_next = std::min({sp.cfl_safety * dt_elem, contact_->time_step_limit(nodes_, sp.contact_closing_fraction),
-                                   particle_contact_->time_step_limit()});
+  const double dt_elements = sp.cfl_safety * dt_elem;
+  const double dt_solid_contact = contact_->time_step_limit(nodes_, sp.contact_closing_fraction);
+  const double dt_particles = particle_contact_->time_step_limit();
+  const double dt_next = std::min({dt_elements, dt_solid_contact, dt_particles});
   if (!(dt_next > 0.0) || std::isnan(dt_next)) { fail("time step is not finite"); return false; }
   if (dt_next < sp.dt_collapse_ratio * dt_first_) {
-    fail(format("time step collapsed to %.3g s (%.3g of the first step)", dt_next, dt_next / dt_first_));
+    const char* by = dt_next == dt_elements ? "an element" : dt_next == dt_solid_contact ? "solid contact closing speed"
+                                                                                         : "particle contact closing speed";
+    fail(format("time step collapsed to %.3g s (%.3g of the first step), limited by ", dt_next, dt_next / dt_first_) + by);
     return false;
   }
   // Once the limiting element converts, or only particles in free flight remain, the step may grow

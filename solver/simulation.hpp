@@ -15,6 +15,7 @@
 #include "penalty_contact.hpp"
 #include "run_result.hpp"
 #include "scene.hpp"
+#include "section_view.hpp"
 #include "solver.hpp"
 #include "state.hpp"
 #include "strength.hpp"
@@ -50,6 +51,7 @@ class Simulation {
   // Converted mass (per radian) by failure mode, for the measurements.
   double converted_mass(int part, FailureMode mode) const;
   const Scene& scene() const { return scene_; }
+  SectionView section_view(double t) const;
 
  private:
   void initialise();
@@ -66,6 +68,7 @@ class Simulation {
   void record_history(double t, double dt);
   void write_snapshot(double t);
   void write_due_snapshots();
+  void write_picture(double t);
   void fail(std::string reason);
 
   const Scene& scene_;
@@ -95,9 +98,11 @@ class Simulation {
   Clock::time_point wall_start_, loop_start_, last_progress_;
   double t_ = 0, t_impact_ = 0, t_end_ = 0, dt_ = 0, dt_first_ = 0, min_dt_ = 0, next_history_ = 0;
   double energy0_ = 0, momentum0_ = 0;
+  double erosion_dt_ = 0;  // element step below which a failing run converts the element
   long steps_ = 0;
   std::vector<double> snapshot_times_;
   std::size_t next_snapshot_ = 0;
+  int picture_count_ = 0;
 };
 
 }  // namespace hvi

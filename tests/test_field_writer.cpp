@@ -410,8 +410,8 @@ for make in (pv.Xdmf3ReaderS, pv.Xdmf3ReaderT, pv.XDMFReader):
 print('ok')
 )";
   const std::string command = "pvpython --force-offscreen-rendering " + script.string() + " " +
-                              (dir_ / "fields.xdmf").string() + " > " +
-                              (dir_ / "pv.txt").string() + " 2>&1";
+                              (dir_ / "fields.xdmf").string() + " > " + (dir_ / "pv.txt").string() +
+                              " 2>&1";
   EXPECT_EQ(std::system(command.c_str()), 0) << read_text(dir_ / "pv.txt");
 }
 

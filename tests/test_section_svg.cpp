@@ -77,7 +77,8 @@ std::string half_of(const std::string& svg) {
 }
 
 std::string lower(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return text;
 }
 
@@ -165,7 +166,7 @@ TEST_F(SectionSvgTest, NonFiniteCoordinatesAreLeftOutAndCounted) {
   SmallSection section;
   section.r[4] = std::numeric_limits<double>::quiet_NaN();  // a node of the live projectile quad
   section.particle_radius[1] = std::numeric_limits<double>::infinity();
-  section.particle_z[2] = -std::numeric_limits<double>::infinity();
+  section.particle_z[2] = -1e300;  // finite, but no place to put it
   SectionView view = section.view();
   view.time_us = std::numeric_limits<double>::quiet_NaN();
   const fs::path file = dir_ / "broken.svg";
@@ -269,7 +270,8 @@ TEST_F(SectionSvgTest, SizeForAHundredThousandElements) {
   const auto start = std::chrono::steady_clock::now();
   const fs::path file = dir_ / "big.svg";
   hvi::write_section_svg(view, file.string());
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const auto bytes = fs::file_size(file);
   std::cout << "100k elements + 50k particles: " << bytes / 1e6 << " MB in " << seconds << " s\n";
   EXPECT_LT(bytes, 12'000'000u);

@@ -71,12 +71,15 @@ TEST(Verification, ConfinedColumnWaveSpeed) {
   EXPECT_NEAR(v_lower.back(), up, 0.05 * up);
 }
 
-// Symmetric Al-on-Al flyer plate at 2 km/s in uniaxial strain: the shocked state has u_p = 1 km/s
-// and the plateau pressure is the Hugoniot's rho0 (c0 + s u_p) u_p (issue #2: within 3%).
-TEST(Verification, FlyerPlateHugoniotPressure) {
-  Scene scene = test::blocks_scene("flyer-plate", 1.0);
+// Symmetric Al-on-Al flyer plate in uniaxial strain: the shocked state has u_p = V/2 and the
+// plateau pressure is the Hugoniot's rho0 (c0 + s u_p) u_p (issue #2: within 3% at 2 km/s). The
+// same at 6.7 km/s (Piekutowski's speed, ~90 GPa) checks that the penalty contact is stiff enough
+// to carry a hypervelocity shock: a soft contact caps the pressure far below the Hugoniot.
+namespace {
+void check_flyer_plate(double impact_speed, double end_us, double depth_min_mm, double depth_max_mm) {
+  Scene scene = test::blocks_scene("flyer-plate", end_us);
   auto flyer = block("flyer", 0, 0.5, 0.0, 4.0, 2, 32, EosKind::mie_gruneisen, StrengthKind::mjc);
-  flyer.velocity_z = -2000.0;
+  flyer.velocity_z = -impact_speed;
   flyer.confine_radial = true;
   auto target = block("target", 0, 0.5, -12.0, -0.005, 2, 96, EosKind::mie_gruneisen, StrengthKind::mjc);
   target.confine_radial = true;
@@ -86,8 +89,8 @@ TEST(Verification, FlyerPlateHugoniotPressure) {
   Simulation sim(scene, {});
   const RunResult r = sim.run();
   ASSERT_EQ(r.status, "ok") << r.error;
-  // At 1 us the shock (Us = 6.64 km/s) is ~6.6 mm into the target and the release from the flyer's
-  // rear face has not caught up: average the pressure of target elements between 1.5 and 4 mm deep.
+  // Average the pressure of target elements between the two depths: behind the shock front and
+  // ahead of the release from the flyer's rear face at the end time.
   const ElementStore& e = sim.elements();
   const NodeStore& n = sim.nodes();
   double sum = 0, particle_velocity = 0;
@@ -96,19 +99,26 @@ TEST(Verification, FlyerPlateHugoniotPressure) {
     if (e.part[k] != 1) continue;
     double zc = 0, vz = 0;
     for (int i : e.nodes[k]) { zc += 0.25 * n.z[i]; vz += 0.25 * n.vz[i]; }
-    if (zc < -4.0e-3 || zc > -1.5e-3) continue;
+    if (zc < -depth_max_mm * 1e-3 || zc > -depth_min_mm * 1e-3) continue;
     sum += e.pressure[k];
     particle_velocity += -vz;
     ++count;
   }
   ASSERT_GT(count, 10);
   const double p = sum / count, up_measured = particle_velocity / count;
-  const double up = 1000.0, hugoniot = 2700.0 * (5240.0 + 1.40 * up) * up;
-  std::printf("plateau pressure %.3f GPa, Hugoniot %.3f GPa (%.2f%%), u_p %.1f m/s\n", p / 1e9, hugoniot / 1e9,
-              100 * (p / hugoniot - 1), up_measured);
+  const double up = 0.5 * impact_speed, hugoniot = 2700.0 * (5240.0 + 1.40 * up) * up;
+  std::printf("V %.0f m/s: plateau pressure %.3f GPa, Hugoniot %.3f GPa (%.2f%%), u_p %.1f m/s\n", impact_speed,
+              p / 1e9, hugoniot / 1e9, 100 * (p / hugoniot - 1), up_measured);
   EXPECT_NEAR(p, hugoniot, 0.03 * hugoniot);
   EXPECT_NEAR(up_measured, up, 0.02 * up);
 }
+}  // namespace
+
+TEST(Verification, FlyerPlateHugoniotPressure) { check_flyer_plate(2000.0, 1.0, 1.5, 4.0); }
+
+// At 6.7 km/s: Us = 9.9 km/s, so at 0.6 us the shock is ~4.3 mm deep (the compressed flyer's
+// release has not reached 1.0-3.0 mm yet).
+TEST(Verification, HypervelocityFlyerPlateHugoniotPressure) { check_flyer_plate(6700.0, 0.6, 1.0, 3.0); }
 
 // Two elastic cylinders collide and separate: total energy (kinetic + internal + hourglass +
 // contact) is conserved within 0.5%, axial momentum to round-off (issue #2).
