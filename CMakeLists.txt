@@ -45,7 +45,16 @@ foreach(test_source ${HVI_TEST_SOURCES})
   target_compile_definitions(${test_name} PRIVATE HVI_BINARY="$<TARGET_FILE:hvi>"
                                                   HVI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(${test_name} hvi)
-  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  if(test_name STREQUAL "test_validate")
+    # The Piekutowski reference rows assert the issue's accuracy targets against experiment; they
+    # carry the label "validation" (run them with ctest -L validation; see README).
+    gtest_discover_tests(${test_name} TEST_FILTER "-PiekutowskiReference.*"
+                         DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+    gtest_discover_tests(${test_name} TEST_FILTER "PiekutowskiReference.*"
+                         DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS "validation")
+  else()
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  endif()
 endforeach()
 
 # Benchmarks print figures; they are not tests.

@@ -72,28 +72,49 @@ Measurements measure(const Simulation& sim) {
         m.converted_by_temperature_pct = 100.0 * sim.converted_mass(projectile, FailureMode::temperature) / particle_mass;
     }
 
-    // Debris-cloud diameter (docs/measurements.md): the projectile particles of the cloud's front
-    // slab, the 0.2 D of axial depth behind the foremost particle; diameter = twice the radius
-    // that contains 95% of their mass. Needs at least 10 particles in the slab.
-    if (particles.size() > 0) {
-      // advance: distance travelled along the impact direction (larger = further ahead)
-      double front = -std::numeric_limits<double>::max();
+    // Debris-cloud diameter (docs/measurements.md): the cloud's front is where 98% of the
+    // projectile particle mass lies behind (robust to a few stray particles); the disc is the
+    // projectile particles within one projectile diameter D behind that front; its diameter is
+    // twice the radius containing 95% of their mass. Needs at least 10 particles in the disc.
+    std::vector<std::pair<double, double>> advance;  // (distance along the impact direction, mass)
+    for (int i = 0; i < particles.size(); ++i)
+      if (particles.part[i] == projectile) advance.push_back({direction * particles.z[i], particles.mass[i]});
+    if (advance.size() >= 10) {
+      const double front = weighted_percentile(advance, 0.98);
+      std::vector<std::pair<double, double>> disc;
       for (int i = 0; i < particles.size(); ++i)
-        if (particles.part[i] == projectile) front = std::max(front, direction * particles.z[i]);
-      std::vector<std::pair<double, double>> slab;
-      const double depth = 0.2 * p.diameter;
-      for (int i = 0; i < particles.size(); ++i)
-        if (particles.part[i] == projectile && direction * particles.z[i] >= front - depth)
-          slab.push_back({particles.r[i], particles.mass[i]});
-      if (slab.size() >= 10) m.cloud_diameter_mm = 2e3 * weighted_percentile(slab, 0.95);
+        if (particles.part[i] == projectile && direction * particles.z[i] >= front - p.diameter)
+          disc.push_back({particles.r[i], particles.mass[i]});
+      if (disc.size() >= 10) m.cloud_diameter_mm = 2e3 * weighted_percentile(disc, 0.95);
     }
   }
   if (target >= 0) {
-    // Hole diameter: twice the smallest radial distance from the axis to remaining target element
-    // material (nodes of live target elements), final state.
+    // Hole diameter: twice the smallest radial distance from the axis to the target plate's
+    // remaining elements in the final state. "The plate" is the set of live target elements
+    // connected (through shared nodes) to its held outer edge: a fragment of target elements
+    // travelling with the debris cloud is not the plate, and does not close the hole.
+    const PartSpec& t = scene.parts[target];
+    const double edge = 0.999 * t.radius;
+    std::vector<std::vector<int>> node_elems(nodes.size());
+    std::vector<int> stack;
+    std::vector<char> in_plate(elems.size(), 0);
+    for (int e = 0; e < elems.size(); ++e) {
+      if (elems.part[e] != target || !elems.alive[e]) continue;
+      for (int n : elems.nodes[e]) {
+        node_elems[n].push_back(e);
+        if (nodes.r[n] >= edge && !in_plate[e]) { in_plate[e] = 1; stack.push_back(e); }
+      }
+    }
+    while (!stack.empty()) {
+      const int e = stack.back();
+      stack.pop_back();
+      for (int n : elems.nodes[e])
+        for (int other : node_elems[n])
+          if (!in_plate[other]) { in_plate[other] = 1; stack.push_back(other); }
+    }
     double r_min = std::numeric_limits<double>::max();
     for (int e = 0; e < elems.size(); ++e)
-      if (elems.part[e] == target && elems.alive[e])
+      if (in_plate[e])
         for (int n : elems.nodes[e]) r_min = std::min(r_min, nodes.r[n]);
     if (r_min < std::numeric_limits<double>::max()) m.hole_diameter_mm = 2e3 * r_min;
   }

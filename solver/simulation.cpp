@@ -19,6 +19,9 @@ namespace hvi {
 
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// Largest volumetric compression per step a live element may take (a 6.7 km/s shock spreads over
+// 3-5 steps, ~0.1 per step); beyond it the element converts.
+constexpr double kCrushPerStep = 0.25;
 
 std::string format(const char* fmt, double a, double b = 0, double c = 0) {
   char buf[256];
@@ -288,6 +291,14 @@ void Simulation::convert_failed_elems() {
   contact_->rebuild_surfaces(nodes_, elems_);
 }
 
+void Simulation::convert_elements(const std::vector<int>& elements) {
+  for (int e : elements) {
+    failed_.push_back(e);
+    failed_mode_.push_back(FailureMode::none);
+  }
+  convert_failed_elems();
+}
+
 double Simulation::converted_mass(int part, FailureMode mode) const {
   return converted_by_part_[part][static_cast<int>(mode)];
 }
@@ -344,6 +355,14 @@ double Simulation::update_elems(double dt) {
     const double spin = 0.5 * (brvz - bzvr) * inv_a;
     const double trace = d_rr + d_zz + d_tt;
 
+    if (failure && -trace * dt > kCrushPerStep) {
+      // Crushed by a large fraction of its volume in one step: no longer a continuum element
+      // (its viscosity would explode); it converts like a folded one (issue 6).
+      failed_.push_back(e);
+      failed_mode_.push_back(FailureMode::none);
+      internal += elems_.energy[e];
+      continue;
+    }
     const double v_old = elems_.volume[e], v_new = gn.volume, v0 = elems_.volume0[e];
     const double dv = v_new - v_old;
     const double rho = elems_.mass[e] / v_new;
@@ -354,7 +373,7 @@ double Simulation::update_elems(double dt) {
       return -1.0;
     }
     const double length = quad_length(r, z, gn.area);
-    const double q = bulk_viscosity(viscosity_, rho, std::sqrt(gn.area), elems_.sound_speed[e], trace);
+    const double q = bulk_viscosity(viscosity_, rho, length, elems_.sound_speed[e], trace);
 
     DeviatoricState st{elems_.s_rr[e], elems_.s_zz[e], elems_.s_tt[e], elems_.s_rz[e], elems_.plastic_strain[e],
                        elems_.temperature[e]};

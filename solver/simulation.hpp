@@ -48,6 +48,9 @@ class Simulation {
   const NodeStore& nodes() const { return nodes_; }
   const ElementStore& elements() const { return elems_; }
   const ParticleStore& particles() const { return particles_; }
+  // Converts the given live elements to particles now (as if they had failed by distortion).
+  // Tests use it to check conservation through conversion.
+  void convert_elements(const std::vector<int>& elements);
   // Converted mass (per radian) by failure mode, for the measurements.
   double converted_mass(int part, FailureMode mode) const;
   const Scene& scene() const { return scene_; }

@@ -1,0 +1,154 @@
+// Tier 2 (conservation): element-to-particle conversion and particle contact.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "simulation.hpp"
+#include "test_support.hpp"
+
+using namespace hvi;
+using test::block;
+
+namespace {
+
+struct Totals { double mass = 0, momentum_z = 0, kinetic = 0; };
+
+// True ring masses per radian of live nodes and of particles.
+Totals totals(const Simulation& sim) {
+  Totals t;
+  const NodeStore& n = sim.nodes();
+  for (int i = 0; i < n.size(); ++i) {
+    t.mass += n.mass[i];
+    t.momentum_z += n.mass[i] * n.vz[i];
+    t.kinetic += 0.5 * n.mass[i] * (n.vr[i] * n.vr[i] + n.vz[i] * n.vz[i]);
+  }
+  const ParticleStore& p = sim.particles();
+  for (int i = 0; i < p.size(); ++i) {
+    t.mass += p.mass[i];
+    t.momentum_z += p.mass[i] * p.vz[i];
+    t.kinetic += 0.5 * p.mass[i] * (p.vr[i] * p.vr[i] + p.vz[i] * p.vz[i]);
+  }
+  return t;
+}
+
+}  // namespace
+
+// SPEC §1 / issue 3: mass and linear momentum are conserved through conversion to 1e-10; the
+// kinetic energy the node shares lose is exactly what the ledger books as "eroded".
+TEST(Conversion, ConservesMassAndMomentumAndBooksErodedEnergy) {
+  Scene scene = test::blocks_scene("conversion", 1.0);
+  auto flyer = block("flyer", 0, 2.0, 0.0, 2.0, 8, 8, EosKind::mie_gruneisen, StrengthKind::mjc);
+  flyer.velocity_z = -1500.0;
+  auto target = block("target", 0, 3.0, -2.0, -0.01, 12, 8, EosKind::mie_gruneisen, StrengthKind::mjc);
+  scene.parts = {flyer, target};
+  Simulation sim(scene, {});
+  sim.begin();
+  for (int k = 0; k < 60; ++k) ASSERT_TRUE(sim.step());  // velocities now vary from node to node
+  const Totals before = totals(sim);
+  const double eroded_before = sim.finish_preview().energy.eroded;
+  // Convert a patch at the interface, including elements on the axis and some sharing nodes.
+  std::vector<int> patch;
+  const int particles_before = sim.particles().size();
+  for (int e = 0; e < sim.elements().size(); ++e) {
+    if (!sim.elements().alive[e]) continue;
+    double zc = 0;
+    for (int n : sim.elements().nodes[e]) zc += 0.25 * sim.nodes().z[n];
+    if (std::abs(zc) < 0.6e-3) patch.push_back(e);
+  }
+  ASSERT_GT(patch.size(), 10u);
+  sim.convert_elements(patch);
+  const Totals after = totals(sim);
+  EXPECT_EQ(sim.particles().size(), particles_before + static_cast<int>(patch.size()));
+  EXPECT_NEAR(after.mass, before.mass, 1e-10 * before.mass);
+  EXPECT_NEAR(after.momentum_z, before.momentum_z, 1e-10 * std::abs(before.momentum_z));
+  const double eroded = (sim.finish_preview().energy.eroded - eroded_before) / (2 * M_PI);  // per radian
+  EXPECT_GE(eroded, 0.0);
+  EXPECT_NEAR(before.kinetic - after.kinetic, eroded, 1e-9 * before.kinetic);
+  // Nodes left without elements carry nothing.
+  for (int n = 0; n < sim.nodes().size(); ++n)
+    if (sim.nodes().mass[n] == 0.0) EXPECT_EQ(sim.nodes().vz[n], 0.0);
+  // ...and the run goes on, balancing its ledger, with particles in contact with the new faces.
+  while (sim.step()) {
+  }
+  const RunResult r = sim.finish();
+  EXPECT_EQ(r.status, "ok") << r.error;
+  EXPECT_LT(r.energy_error, 0.02);
+  EXPECT_LT(r.momentum_error, 1e-10);
+}
+
+namespace {
+
+// Two single-cell blocks flying at each other, converted to particles at once: a particle pair.
+Simulation& particle_pair(std::unique_ptr<Simulation>& holder, Scene& scene, double damping) {
+  scene = test::blocks_scene("pair", 10.0);  // 1 mm apart, closing at 200 m/s: contact at ~5 us
+  auto a = block("a", 5.0, 5.25, 0.5, 0.75, 1, 1, EosKind::linear, StrengthKind::elastic);
+  a.velocity_z = -100.0;
+  auto b = block("b", 5.0, 5.25, -0.75, -0.5, 1, 1, EosKind::linear, StrengthKind::elastic);
+  b.velocity_z = 100.0;
+  scene.parts = {a, b};
+  scene.solver.particle_damping = damping;
+  holder = std::make_unique<Simulation>(scene, RunOptions{});
+  holder->begin();
+  holder->convert_elements({0, 1});
+  return *holder;
+}
+
+}  // namespace
+
+// Head-on collision of two equal ring particles: momentum exact; without damping the kinetic
+// energy comes back (elastic spring), with damping ratio zeta the rebound speed ratio is the
+// linear spring-dashpot restitution e = exp(-zeta pi / sqrt(1 - zeta^2)).
+TEST(ParticleContact, HeadOnCollisionRestitution) {
+  for (double zeta : {0.0, 0.3}) {
+    Scene scene;
+    std::unique_ptr<Simulation> holder;
+    Simulation& sim = particle_pair(holder, scene, zeta);
+    const Totals start = totals(sim);
+    while (sim.step()) {
+    }
+    const RunResult r = sim.finish();
+    ASSERT_EQ(r.status, "ok") << r.error;
+    const ParticleStore& p = sim.particles();
+    ASSERT_EQ(p.size(), 2);
+    const Totals end = totals(sim);
+    EXPECT_NEAR(end.momentum_z, start.momentum_z, 1e-12 * start.kinetic);
+    const double rebound = (p.vz[0] - p.vz[1]) / 200.0;  // separating: a moves up, b down
+    // The normal force is clamped at zero (no attraction), so the pair separates when the force
+    // vanishes: restitution of the clamped linear spring–dashpot (Schwager & Pöschel, PRE 2007),
+    // e = exp(-(beta/w)(pi - atan(2 beta w / (w^2 - beta^2)))), beta = zeta w0, w = w0 sqrt(1 - zeta^2).
+    const double w = std::sqrt(1 - zeta * zeta), beta = zeta;
+    const double expected = zeta == 0.0 ? 1.0 : std::exp(-(beta / w) * (M_PI - std::atan(2 * beta * w / (w * w - beta * beta))));
+    std::printf("zeta %.1f: restitution %.4f, expected %.4f; ledger energy error %.2e\n", zeta, rebound, expected,
+                r.energy_error);
+    // A contact resolved in ~5 steps (omega dt = sqrt(0.4)): a few percent of discretisation error.
+    EXPECT_NEAR(rebound, expected, 0.06);
+    EXPECT_LT(r.energy_error, 1e-3);        // the ledger books the dashpot's work as contact energy
+  }
+}
+
+// A particle dropped on a plate's face bounces off it without passing through, and the pair
+// conserves axial momentum (the plate is free: no held edge).
+TEST(ParticleContact, ParticleBouncesOffAFace) {
+  Scene scene = test::blocks_scene("bounce", 3.0);
+  auto ball = block("ball", 2.0, 2.25, 0.3, 0.55, 1, 1, EosKind::linear, StrengthKind::elastic);
+  ball.velocity_z = -200.0;
+  auto plate = block("plate", 0.0, 4.0, -1.0, 0.0, 16, 4, EosKind::linear, StrengthKind::elastic);
+  scene.parts = {ball, plate};
+  Simulation sim(scene, {});
+  sim.begin();
+  sim.convert_elements({0});
+  const Totals start = totals(sim);
+  double lowest = 1;
+  while (sim.step()) lowest = std::min(lowest, sim.particles().z[0] - sim.particles().radius[0]);
+  const RunResult r = sim.finish();
+  ASSERT_EQ(r.status, "ok") << r.error;
+  EXPECT_GT(sim.particles().vz[0], 50.0);  // it came back up
+  EXPECT_GT(lowest, -0.05e-3);             // and never sank more than 0.05 mm into the face
+  const Totals end = totals(sim);
+  EXPECT_NEAR(end.momentum_z, start.momentum_z, 1e-9 * std::abs(start.momentum_z));
+  // The point load rings the coarse plate's grid-scale (hourglass) modes, which take a third of
+  // the energy; the ledger's kinetic/internal pairing is only second order for them (measured
+  // 1.8%). Bound: the 2% the issue sets for the Piekutowski ledgers.
+  EXPECT_LT(r.energy_error, 0.02);
+}
