@@ -29,10 +29,16 @@ target_compile_definitions(hvi_solver PUBLIC
   HVI_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs"
   HVI_VERSION="${PROJECT_VERSION}")
 
+# The campaign library: empirical ballistic limit equations and the critical-diameter search (SPEC §6).
+file(GLOB HVI_CAMPAIGN_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/campaign/*.cpp)
+add_library(hvi_campaign STATIC ${HVI_CAMPAIGN_SOURCES})
+target_include_directories(hvi_campaign PUBLIC ${CMAKE_SOURCE_DIR}/campaign)
+target_link_libraries(hvi_campaign PUBLIC hvi_solver)
+
 # The one binary.
 file(GLOB HVI_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.cpp)
 add_executable(hvi ${HVI_APP_SOURCES})
-target_link_libraries(hvi PRIVATE hvi_solver)
+target_link_libraries(hvi PRIVATE hvi_solver hvi_campaign)
 
 # Tests: every tests/test_*.cpp is one GoogleTest executable; each TEST is one ctest case.
 enable_testing()
@@ -41,7 +47,7 @@ file(GLOB HVI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cp
 foreach(test_source ${HVI_TEST_SOURCES})
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source})
-  target_link_libraries(${test_name} PRIVATE hvi_solver GTest::gtest_main)
+  target_link_libraries(${test_name} PRIVATE hvi_solver hvi_campaign GTest::gtest_main)
   target_compile_definitions(${test_name} PRIVATE HVI_BINARY="$<TARGET_FILE:hvi>"
                                                   HVI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(${test_name} hvi)
