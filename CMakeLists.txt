@@ -35,10 +35,16 @@ add_library(hvi_campaign STATIC ${HVI_CAMPAIGN_SOURCES})
 target_include_directories(hvi_campaign PUBLIC ${CMAKE_SOURCE_DIR}/campaign)
 target_link_libraries(hvi_campaign PUBLIC hvi_solver)
 
+# The store: campaigns, runs and the work queue in one SQLite file (SPEC §6, §7).
+file(GLOB HVI_DB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/db/*.cpp)
+add_library(hvi_db STATIC ${HVI_DB_SOURCES})
+target_include_directories(hvi_db PUBLIC ${CMAKE_SOURCE_DIR}/db)
+target_link_libraries(hvi_db PUBLIC hvi_solver SQLite::SQLite3)
+
 # The one binary.
 file(GLOB HVI_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.cpp)
 add_executable(hvi ${HVI_APP_SOURCES})
-target_link_libraries(hvi PRIVATE hvi_solver hvi_campaign)
+target_link_libraries(hvi PRIVATE hvi_solver hvi_campaign hvi_db)
 
 # Tests: every tests/test_*.cpp is one GoogleTest executable; each TEST is one ctest case.
 enable_testing()
@@ -47,7 +53,7 @@ file(GLOB HVI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cp
 foreach(test_source ${HVI_TEST_SOURCES})
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source})
-  target_link_libraries(${test_name} PRIVATE hvi_solver hvi_campaign GTest::gtest_main)
+  target_link_libraries(${test_name} PRIVATE hvi_solver hvi_campaign hvi_db GTest::gtest_main)
   target_compile_definitions(${test_name} PRIVATE HVI_BINARY="$<TARGET_FILE:hvi>"
                                                   HVI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(${test_name} hvi)

@@ -91,6 +91,13 @@ std::string format_value(const std::optional<double>& x, const char* unit) {
 void print_summary(const hvi::RunResult& r) {
   std::printf("status            %s%s%s\n", r.status.c_str(), r.status == "ok" ? "" : ": ", r.error.c_str());
   std::printf("stop reason       %s\n", r.stop_reason.c_str());
+  if (!r.outcome.empty()) {
+    std::printf("outcome           %s\n", r.outcome.c_str());
+    if (r.evidence)
+      std::printf("evidence          %s: %s, %.3g g in %d pieces, at r = %.2f mm, z = %.2f mm, t = %.2f us\n",
+                  r.evidence->criterion.c_str(), r.evidence->material.c_str(), r.evidence->mass_g, r.evidence->count,
+                  r.evidence->r_mm, r.evidence->z_mm, r.evidence->time_us);
+  }
   std::printf("simulated time    %.4g us\n", r.time * 1e6);
   std::printf("steps             %ld (final dt %.4g ns, min dt %.4g ns)\n", r.steps, r.final_dt * 1e9,
               r.min_dt * 1e9);

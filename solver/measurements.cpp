@@ -6,6 +6,7 @@
 #include <numeric>
 #include <vector>
 
+#include "outcome.hpp"
 #include "simulation.hpp"
 
 namespace hvi {
@@ -41,7 +42,8 @@ Measurements measure(const Simulation& sim) {
   const ElementStore& elems = sim.elements();
   const ParticleStore& particles = sim.particles();
   const int projectile = find_part(scene, "projectile");
-  const int target = find_part(scene, "target");
+  // The struck plate: a single target, or a Whipple shield's bumper.
+  const int target = find_part(scene, "target") >= 0 ? find_part(scene, "target") : find_part(scene, "bumper");
   if (projectile >= 0) {
     const PartSpec& p = scene.parts[projectile];
     const double speed = std::hypot(p.velocity_r, p.velocity_z);
@@ -89,32 +91,14 @@ Measurements measure(const Simulation& sim) {
     }
   }
   if (target >= 0) {
-    // Hole diameter: twice the smallest radial distance from the axis to the target plate's
-    // remaining elements in the final state. "The plate" is the set of live target elements
-    // connected (through shared nodes) to its held outer edge: a fragment of target elements
-    // travelling with the debris cloud is not the plate, and does not close the hole.
-    const PartSpec& t = scene.parts[target];
-    const double edge = 0.999 * t.radius;
-    std::vector<std::vector<int>> node_elems(nodes.size());
-    std::vector<int> stack;
-    std::vector<char> in_plate(elems.size(), 0);
-    for (int e = 0; e < elems.size(); ++e) {
-      if (elems.part[e] != target || !elems.alive[e]) continue;
-      for (int n : elems.nodes[e]) {
-        node_elems[n].push_back(e);
-        if (nodes.r[n] >= edge && !in_plate[e]) { in_plate[e] = 1; stack.push_back(e); }
-      }
-    }
-    while (!stack.empty()) {
-      const int e = stack.back();
-      stack.pop_back();
-      for (int n : elems.nodes[e])
-        for (int other : node_elems[n])
-          if (!in_plate[other]) { in_plate[other] = 1; stack.push_back(other); }
-    }
+    // Hole diameter: twice the smallest radial distance from the axis to the plate's remaining
+    // elements in the final state. "The plate" is the set of live elements connected through
+    // shared nodes to its held outer edge (plate_body): a fragment travelling with the debris
+    // cloud is not the plate, and does not close the hole.
+    const std::vector<char> body = plate_body(sim, target);
     double r_min = std::numeric_limits<double>::max();
     for (int e = 0; e < elems.size(); ++e)
-      if (in_plate[e])
+      if (body[e])
         for (int n : elems.nodes[e]) r_min = std::min(r_min, nodes.r[n]);
     if (r_min < std::numeric_limits<double>::max()) m.hole_diameter_mm = 2e3 * r_min;
   }

@@ -9,6 +9,8 @@ namespace {
 
 // A particle with no free space at all still gets a small radius, so it can be pushed.
 constexpr double kMinRadiusFraction = 0.05;
+// Step while particle springs are loaded, as a fraction of their reference step dt_k.
+constexpr double kContactStepFraction = 0.5;
 
 // Grid extent for a point cloud; cells of size `cell`, capped in number for pathological spreads.
 struct GridShape { double r0, z0, cell; int nr, nz; };
@@ -90,14 +92,28 @@ int ParticleContact::particle_pairs(ParticleStore& P, double dt) {
               const double d = std::sqrt(d2);
               const double closing = -(vr * dr + vz * dz) / d;
               if (closing > 0 && d - reach < closing * 2.0 * dt)
-                dt_limit_ = std::min(dt_limit_, params_.closing_fraction * std::min(P.nominal_radius[i], P.nominal_radius[j]) / closing);
+                dt_limit_ = std::min({dt_limit_, kContactStepFraction * dt_stiffness_,
+                                      params_.closing_fraction * std::min(P.nominal_radius[i], P.nominal_radius[j]) / closing});
               continue;
             }
             const double d = std::sqrt(d2);
             if (d <= 0) continue;
             const double nr = dr / d, nz = dz / d;
+            const double closing_now = -(vr * nr + vz * nz);
+            double overlap = reach - d;
+            const double excess = overlap - earned_overlap(i, closing_now, dt) - earned_overlap(j, closing_now, dt);
+            if (excess > 0) {
+              // Overlap that no motion produced (a face or particle appeared inside it): the two
+              // radii give it up instead of a spring releasing energy nobody stored.
+              shrink(P, i, 0.5 * excess);
+              shrink(P, j, 0.5 * excess);
+              overlap = P.radius[i] + P.radius[j] - d;
+              if (overlap <= 0) continue;
+            }
+            note_overlap(i, overlap);
+            note_overlap(j, overlap);
             const double m_red = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
-            const PairForce f = contact_law(params_, reach - d, nr, nz, vr, vz, m_red, dt, dt_stiffness_);
+            const PairForce f = contact_law(params_, overlap, nr, nz, vr, vz, m_red, dt, dt_stiffness_);
             P.fr[j] += f.fr; P.fz[j] += f.fz;
             P.fr[i] -= f.fr; P.fz[i] -= f.fz;
             const double closing = -(vr * nr + vz * nz);
@@ -166,8 +182,8 @@ int ParticleContact::particle_faces(ParticleStore& P, NodeStore& nodes, const Pe
     const int cj = static_cast<int>((P.z[i] - f_z0_) / f_cell_);
     if (ci < 0 || cj < 0 || ci >= f_nr_ || cj >= f_nz_) continue;
     const std::size_t c = static_cast<std::size_t>(cj) * f_nr_ + ci;
-    const double a_i = P.radius[i];
-    for (int k = f_start_[c]; k < f_start_[c + 1]; ++k) {
+      for (int k = f_start_[c]; k < f_start_[c + 1]; ++k) {
+      const double a_i = P.radius[i];
       const auto [part, sidx] = f_items_[k];
       const auto& seg = surfaces.surface(part).segments[sidx];
       const int a = seg[0], b = seg[1];
@@ -181,28 +197,41 @@ int ParticleContact::particle_faces(ParticleStore& P, NodeStore& nodes, const Pe
       const double xi = std::max(0.0, xi_raw);
       const double len = std::sqrt(len2);
       const double out_r = tz / len, out_z = -tr / len;
-      // The particle's centre must be on the outer side of the face (a centre behind it is
-      // inside the solid, and is pushed by the face it is closest to from outside instead).
-      if (dr * out_r + dz * out_z <= 0.0) continue;
-      const double pr = dr - xi * tr, pz = dz - xi * tz;  // from the face point to the centre
-      const double d2 = pr * pr + pz * pz;
+      const double signed_gap = dr * out_r + dz * out_z;  // centre's distance outside the face
+      // The particle's centre must be on the outer side of the face. (Pushing out centres found
+      // behind a face was tried: the push released energy nobody stored and runs went unstable.)
+      if (signed_gap <= 0.0) continue;
+      double nr, nz, d;
+      if (xi_raw >= 0.0) {
+        nr = out_r; nz = out_z; d = signed_gap;  // face interior: along the normal
+      } else {
+        const double pr = dr, pz = dz;    // from the start point to the centre
+        d = std::sqrt(pr * pr + pz * pz);
+        if (d <= 0) continue;
+        nr = pr / d; nz = pz / d;
+      }
       const double wa = 1.0 - xi, wb = xi;
       const double vr_face = wa * nodes.vr[a] + wb * nodes.vr[b], vz_face = wa * nodes.vz[a] + wb * nodes.vz[b];
       const double vr = P.vr[i] - vr_face, vz = P.vz[i] - vz_face;
-      if (d2 >= a_i * a_i) {
-        const double d = std::sqrt(d2);
-        const double closing = -(vr * pr + vz * pz) / d;
+      if (d >= a_i) {
+        const double closing = -(vr * nr + vz * nz);
         if (closing > 0 && d - a_i < closing * 2.0 * dt)
-          dt_limit_ = std::min(dt_limit_, params_.closing_fraction * P.nominal_radius[i] / closing);
+          dt_limit_ = std::min({dt_limit_, kContactStepFraction * dt_stiffness_,
+                                params_.closing_fraction * P.nominal_radius[i] / closing});
         continue;
       }
-      const double d = std::sqrt(d2);
-      if (d <= 0) continue;
-      const double nr = pr / d, nz = pz / d;  // face -> particle
       const double m_face = wa * nodes.mass[a] + wb * nodes.mass[b];
       if (m_face <= 0) continue;
+      double overlap = P.radius[i] - d;
+      const double excess = overlap - earned_overlap(i, -(vr * nr + vz * nz), dt);
+      if (excess > 0) {
+        shrink(P, i, excess);  // unearned overlap (see particle_pairs)
+        overlap = P.radius[i] - d;
+        if (overlap <= 0) continue;
+      }
+      note_overlap(i, overlap);
       const double m_red = P.mass[i] * m_face / (P.mass[i] + m_face);
-      const PairForce f = contact_law(params_, a_i - d, nr, nz, vr, vz, m_red, dt, dt_stiffness_);
+      const PairForce f = contact_law(params_, overlap, nr, nz, vr, vz, m_red, dt, dt_stiffness_);
       P.fr[i] += f.fr; P.fz[i] += f.fz;
       nodes.fr[a] -= wa * f.fr; nodes.fz[a] -= wa * f.fz;
       nodes.fr[b] -= wb * f.fr; nodes.fz[b] -= wb * f.fz;
@@ -281,12 +310,21 @@ void ParticleContact::fit_radii(ParticleStore& P, const NodeStore& nodes, const 
 int ParticleContact::apply(ParticleStore& particles, NodeStore& nodes, const PenaltyContact& surfaces, double dt,
                            double dt_stiffness) {
   dt_stiffness_ = dt_stiffness;
+  previous_dt_ = current_dt_ > 0 ? current_dt_ : dt;
+  current_dt_ = dt;
   dt_limit_ = std::numeric_limits<double>::max();
   if (particles.size() == 0) { new_faces_.clear(); return 0; }
   build_particle_grid(particles);
   build_face_grid(nodes, surfaces);
   fit_radii(particles, nodes, surfaces);
-  return particle_pairs(particles, dt) + particle_faces(particles, nodes, surfaces, dt);
+  last_overlap_.swap(this_overlap_);
+  last_overlap_.resize(particles.size(), 0.0);  // newborn particles have earned nothing yet
+  this_overlap_.assign(particles.size(), 0.0);
+  const int touching = particle_pairs(particles, dt) + particle_faces(particles, nodes, surfaces, dt);
+  // While springs are loaded or about to be, resolve each contact in about ten steps or more (the
+  // contact lasts pi / omega = pi dt_k / sqrt(s); at s = 0.4 that is ~5 dt_k, so dt <= dt_k / 2).
+  if (touching > 0) dt_limit_ = std::min(dt_limit_, kContactStepFraction * dt_stiffness_);
+  return touching;
 }
 
 }  // namespace hvi

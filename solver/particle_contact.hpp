@@ -12,6 +12,7 @@
 // particles then gained ~10% of the impact energy in a 6.7 km/s run). So a particle's contact
 // radius is fitted to the free space around it when it is born and grows back to nominal only
 // into free space; overlaps then only ever come from motion, and the contact work balances.
+#include <algorithm>
 #include <limits>
 #include <vector>
 
@@ -54,7 +55,20 @@ class ParticleContact {
   double dt_stiffness_ = 0;
   int particle_faces(ParticleStore& particles, NodeStore& nodes, const PenaltyContact& surfaces, double dt);
 
+  // Overlap a particle may have in a contact: what it had last step plus what its closing motion
+  // over this step can add. More than that was not produced by motion.
+  // (The positions now were reached with the current velocities over the *previous* step.)
+  double earned_overlap(int i, double closing, double /*dt*/) const {
+    return last_overlap_[i] + std::max(0.0, closing) * previous_dt_ * 1.01;
+  }
+  void note_overlap(int i, double overlap) { this_overlap_[i] = std::max(this_overlap_[i], overlap); }
+  static void shrink(ParticleStore& P, int i, double by) {
+    P.radius[i] = std::max(0.05 * P.nominal_radius[i], P.radius[i] - by);
+  }
+
   ParticleContactParams params_;
+  std::vector<double> last_overlap_, this_overlap_;  // per particle: its deepest contact
+  double previous_dt_ = 0, current_dt_ = 0;
   std::vector<std::array<double, 3>> new_faces_;
   std::vector<std::uint8_t> may_shrink_;
   double dt_limit_ = std::numeric_limits<double>::max();

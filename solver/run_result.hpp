@@ -31,10 +31,24 @@ struct Measurements {
   std::optional<double> converted_by_temperature_pct;
 };
 
+// Why a shield run was classified as it was (SPEC §5): which material crossed or detached, how
+// much, where, when.
+struct OutcomeEvidence {
+  std::string criterion;     // e.g. "material passed the rear face", "hole through the wall"
+  std::string material;      // part(s) of the material concerned
+  double mass_g = 0;         // full-body mass concerned
+  int count = 0;             // particles / element fragments concerned
+  double r_mm = 0, z_mm = 0; // a representative location (the farthest crossing / detachment)
+  double time_us = 0;        // when it was first seen, after impact
+  double hole_diameter_mm = 0;
+};
+
 struct RunResult {
   std::string status = "ok";  // "ok" or "error"
   std::string error;          // reason, when status is "error"
-  std::string stop_reason;    // "end_time", or why it stopped early
+  std::string stop_reason;    // "end_time", "perforation", "wall_settled", or "error"
+  std::string outcome;        // shield scenes: perforation / spall / no_failure / error; empty otherwise
+  std::optional<OutcomeEvidence> evidence;
   long steps = 0;
   double time = 0;            // simulated time reached, s (from the start of the run)
   double final_dt = 0;

@@ -28,6 +28,18 @@ json to_json(const RunResult& result) {
   json j;
   j["status"] = result.status;
   if (result.status != "ok") j["error"] = result.error;
+  if (!result.outcome.empty()) {
+    j["outcome"] = result.outcome;
+    if (result.evidence) {
+      const OutcomeEvidence& e = *result.evidence;
+      j["evidence"] = {{"criterion", e.criterion}, {"material", e.material}, {"mass_g", finite_or_null(e.mass_g)},
+                       {"count", e.count}, {"r_mm", finite_or_null(e.r_mm)}, {"z_mm", finite_or_null(e.z_mm)},
+                       {"time_us", finite_or_null(e.time_us)},
+                       {"hole_diameter_mm", finite_or_null(e.hole_diameter_mm)}};
+    } else {
+      j["evidence"] = nullptr;
+    }
+  }
   const Measurements& m = result.measurements;
   j["measurements"] = {{"residual_velocity_pct", measured(m.residual_velocity_pct)},
                        {"hole_diameter_mm", measured(m.hole_diameter_mm)},

@@ -14,7 +14,7 @@ enum class Shape { sphere, plate, block };
 
 // One solid part. Axisymmetric r–z description: r >= 0 is the radius, z the axis; impacts travel in -z.
 struct PartSpec {
-  std::string name;           // "projectile", "target", or a block's own name
+  std::string name;           // "projectile", "target", "bumper", "rear_wall", or a block's own name
   std::string material_name;  // file stem under configs/materials
   Material material;
   EosKind eos = EosKind::mie_gruneisen;
@@ -55,6 +55,7 @@ struct SolverSpec {
   bool failure = true;                 // Cockcroft–Latham and temperature failure, conversion to particles
   double friction = 0.01;              // Coulomb coefficient of particle contact (static = dynamic)
   double particle_damping = 0.0;       // particle contact dashpot, fraction of critical damping
+  double particle_penalty = 0.4;       // s of the particle springs, k = s m* / dt_first^2
   double energy_error_limit = 0.05;    // a run whose energy error exceeds this stops with status error
   double erosion_dt_ratio = 0.05;      // with failure on: an element whose step falls below this fraction of
                                        // the initial element step converts to a particle
@@ -67,6 +68,16 @@ struct TimeSpec {
   double end = 20e-6;
   std::vector<double> snapshots;   // field output times, same reference as end
   double history_interval = 0.05e-6;
+};
+
+// Outcome classification of shield scenes (SPEC §5): the wall is the rear wall of a Whipple
+// shield, or the target of a monolithic one.
+struct ClassifySpec {
+  bool enabled = false;
+  std::string wall;             // part name of the wall that is judged
+  bool stop_when_decided = true;  // stop once perforation is seen or the wall has settled
+  double check_interval = 0.25e-6;
+  double settled_fraction = 0.02;  // wall settled: its kinetic energy below this fraction of its peak
 };
 
 struct OutputSpec {
@@ -82,6 +93,7 @@ struct Scene {
   MeshSpec mesh;
   SolverSpec solver;
   TimeSpec time;
+  ClassifySpec classify;
   OutputSpec output;
 };
 

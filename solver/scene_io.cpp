@@ -104,14 +104,17 @@ PartSpec read_projectile(ObjectReader r, double& gap) {
   return p;
 }
 
-PartSpec read_target(ObjectReader r) {
+// A plate: the target of a single-plate scene, or a Whipple shield's bumper or rear wall. Plates
+// are stacked along -z: the first one's front face is at z = 0.
+PartSpec read_plate(ObjectReader r, const std::string& name, double front_z, double* standoff) {
   PartSpec p;
-  p.name = "target";
+  p.name = name;
   p.shape = Shape::plate;
   read_part_physics(r, p);
   p.thickness = r.number("thickness_mm", gt_le(0, 500)) * mm;
   p.radius = r.number("radius_mm", gt_le(0, 2000)) * mm;
-  p.front_z = 0;
+  if (standoff) *standoff = r.number("standoff_mm", gt_le(0, 2000)) * mm;
+  p.front_z = front_z - (standoff ? *standoff : 0.0);
   p.fix_outer_edge = r.boolean("fix_outer_edge", true);  // SPEC §1 boundary condition
   r.finish();
   return p;
@@ -123,7 +126,7 @@ PartSpec read_block(ObjectReader r) {
   p.shape = Shape::block;
   p.name = r.string("name");
   require_plain_name(p.name, r.field("name"), "a block name");
-  if (p.name == "projectile" || p.name == "target")
+  if (p.name == "projectile" || p.name == "target" || p.name == "bumper" || p.name == "rear_wall")
     throw ConfigError(r.field("name"), "\"" + p.name + "\" is reserved for the scene's own " + p.name);
   read_part_physics(r, p);
 
@@ -168,6 +171,7 @@ SolverSpec read_solver(ObjectReader r) {
   s.failure = r.boolean("failure", s.failure);
   s.friction = r.number("friction", s.friction, ge_le(0, 1));
   s.particle_damping = r.number("particle_damping", s.particle_damping, ge_le(0, 1));
+  s.particle_penalty = r.number("particle_penalty", s.particle_penalty, gt_le(0, 2));
   s.energy_error_limit = r.number("energy_error_limit", s.energy_error_limit, gt_le(0, 1));
   s.erosion_dt_ratio = r.number("erosion_dt_ratio", s.erosion_dt_ratio, ge_le(0, 0.5));
   s.dt_collapse_ratio = r.number("dt_collapse_ratio", s.dt_collapse_ratio, gt_lt(0, 1));
@@ -255,9 +259,22 @@ Scene scene_from_json(const json& root, const std::string& default_name) {
   if (formulation == "3d")
     throw ConfigError("formulation", "\"3d\" is not yet supported (use \"axisymmetric\")");
 
-  const bool has_projectile = r.has("projectile"), has_target = r.has("target");
+  const bool has_projectile = r.has("projectile");
+  const bool has_bumper = r.has("bumper"), has_rear_wall = r.has("rear_wall");
+  if (has_bumper != has_rear_wall)
+    throw ConfigError(has_bumper ? "rear_wall" : "bumper", "a Whipple shield needs both bumper and rear_wall");
+  if (has_bumper && r.has("target"))
+    throw ConfigError("target", "a scene has either a target or a bumper and rear_wall, not both");
+  const bool has_target = r.has("target") || has_bumper;
   if (has_projectile) scene.parts.push_back(read_projectile(r.object("projectile"), scene.projectile_gap));
-  if (has_target) scene.parts.push_back(read_target(r.object("target")));
+  if (r.has("target")) scene.parts.push_back(read_plate(r.object("target"), "target", 0.0, nullptr));
+  if (has_bumper) {
+    scene.parts.push_back(read_plate(r.object("bumper"), "bumper", 0.0, nullptr));
+    // The standoff is the gap between the bumper's rear face and the rear wall's front face.
+    double standoff = 0;
+    const double bumper_rear = -scene.parts.back().thickness;
+    scene.parts.push_back(read_plate(r.object("rear_wall"), "rear_wall", bumper_rear, &standoff));
+  }
   if (const json* blocks = r.find("blocks")) {
     if (!blocks->is_array())
       throw ConfigError("blocks", "must be an array of block objects (got " + brief(*blocks) + ")");
@@ -278,6 +295,20 @@ Scene scene_from_json(const json& root, const std::string& default_name) {
   const double run_start_us =
       can_impact ? -scene.projectile_gap / std::abs(scene.parts.front().velocity_z) / us : 0.0;
   scene.time = read_time(r.section("time"), can_impact, run_start_us);
+
+  // Outcome classification (SPEC §5): on for shields (a rear wall) unless switched off; a
+  // single-plate scene asks for it with "classify": {"enabled": true} (a monolithic shield).
+  {
+    ObjectReader c = r.section("classify");
+    scene.classify.enabled = c.boolean("enabled", has_bumper);
+    if (scene.classify.enabled && !(has_projectile && has_target))
+      throw ConfigError("classify.enabled", "outcome classification needs a projectile and a target or rear_wall");
+    scene.classify.wall = has_bumper ? "rear_wall" : "target";
+    scene.classify.stop_when_decided = c.boolean("stop_when_decided", true);
+    scene.classify.check_interval = c.number("check_interval_us", scene.classify.check_interval / us, gt_le(0.01, 100)) * us;
+    scene.classify.settled_fraction = c.number("settled_fraction", scene.classify.settled_fraction, gt_le(0, 0.5));
+    c.finish();
+  }
 
   ObjectReader output = r.section("output");
   scene.output.hdf5 = output.boolean("hdf5", scene.output.hdf5);

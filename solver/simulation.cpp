@@ -102,7 +102,7 @@ void Simulation::initialise() {
                                               scene_.solver.contact_penalty, scene_.solver.contact_damping,
                                               scene_.solver.contact_closing_fraction);
   ParticleContactParams pc;
-  pc.penalty_scale = scene_.solver.contact_penalty;
+  pc.penalty_scale = scene_.solver.particle_penalty;
   pc.friction = scene_.solver.friction;
   pc.damping_ratio = scene_.solver.particle_damping;
   pc.closing_fraction = scene_.solver.contact_closing_fraction;
@@ -159,8 +159,11 @@ void Simulation::calc_forces_for_elems() {
 void Simulation::calc_contact_forces(double dt) {
   contact_->apply(nodes_, dt);
   // After the solid contact, which zeroes the nodes' contact records. Particle stiffness uses the
-  // first step: a step shortened by a fast particle must not stiffen every particle contact.
-  particle_contact_->apply(particles_, nodes_, *contact_, dt, std::max(dt, dt_first_));
+  // first step, fixed: a spring whose k changed while compressed would create or destroy energy
+  // (the particle force is not incremental), and a step shortened by a fast particle must not
+  // stiffen every particle contact. The step is capped at twice the first (step()), so
+  // omega dt <= 2 sqrt(s) stays below the explicit limit 2.
+  particle_contact_->apply(particles_, nodes_, *contact_, dt, dt_first_);
 }
 
 // --- Phase 2: accelerations, constraints, velocities to n+1/2, positions to n+1, ledger ---
@@ -553,6 +556,7 @@ void Simulation::begin() {
   kinetic_ = 0.5 * ke;
   momentum_z_ = pz;
   result_.initial_energy = ledger();
+  if (scene_.classify.enabled) outcome_ = std::make_unique<OutcomeMonitor>(*this);
   energy0_ = result_.initial_energy.total();
   momentum0_ = kTwoPi * momentum_z_;
 
@@ -580,7 +584,7 @@ void Simulation::fail(std::string reason) {
 // the guards. Returns false when the run has ended (end time reached or an error).
 bool Simulation::step() {
   const SolverSpec& sp = scene_.solver;
-  if (result_.status != "ok" || t_ >= t_end_ * (1.0 - 1e-12)) return false;
+  if (result_.status != "ok" || !early_stop_.empty() || t_ >= t_end_ * (1.0 - 1e-12)) return false;
   const double dt = std::min(dt_, t_end_ - t_);
   calc_forces_for_elems();
   calc_contact_forces(dt);
@@ -605,8 +609,8 @@ bool Simulation::step() {
     return false;
   }
   // Once the limiting element converts, or only particles in free flight remain, the step may grow
-  // back, but never beyond a few first steps (nothing else bounds it then).
-  dt_ = std::min(dt_next, 4.0 * dt_first_);
+  // back, but never beyond twice the first (the particle springs' stability bound, above).
+  dt_ = std::min(dt_next, 2.0 * dt_first_);
   min_dt_ = std::min(min_dt_, dt_);
   // Energy monitoring: a run whose ledger stops balancing is stopped, never reported.
   const double e_now = ledger().total();
@@ -625,6 +629,11 @@ bool Simulation::step() {
   if (t_ >= next_history_) { record_history(t_, dt_); next_history_ = t_ + scene_.time.history_interval; }
   write_due_snapshots();
   if (steps_ >= sp.max_steps) { fail("reached solver.max_steps"); return false; }
+  if (outcome_ && t_ >= next_outcome_check_) {
+    next_outcome_check_ = t_ + scene_.classify.check_interval;
+    early_stop_ = outcome_->check(*this);
+    if (!early_stop_.empty()) return false;
+  }
   if (options_.progress && Clock::now() - last_progress_ > std::chrono::seconds(2)) {
     options_.progress(t_ - t_impact_, t_end_ - t_impact_);
     last_progress_ = Clock::now();
@@ -634,7 +643,16 @@ bool Simulation::step() {
 
 RunResult Simulation::finish() {
   const double loop_s = std::chrono::duration<double>(Clock::now() - loop_start_).count();
-  result_.stop_reason = result_.status == "ok" ? "end_time" : "error";
+  result_.stop_reason = result_.status != "ok" ? "error" : early_stop_.empty() ? "end_time" : early_stop_;
+  if (outcome_) {
+    if (result_.status == "ok") {
+      if (early_stop_.empty()) outcome_->check(*this);  // the final state counts too
+      result_.outcome = outcome_->outcome();
+      result_.evidence = outcome_->evidence();
+    } else {
+      result_.outcome = "error";  // an untrustworthy run is never a physical outcome (SPEC §5)
+    }
+  }
   record_history(t_, dt_);
   result_.steps = steps_;
   result_.particles = particles_.size();

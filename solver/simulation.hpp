@@ -12,6 +12,7 @@
 #include "equation_of_state.hpp"
 #include "field_writer.hpp"
 #include "particle_contact.hpp"
+#include "outcome.hpp"
 #include "penalty_contact.hpp"
 #include "run_result.hpp"
 #include "scene.hpp"
@@ -42,6 +43,7 @@ class Simulation {
   RunResult finish();
   double time() const { return t_; }
   double time_of_impact() const { return t_impact_; }
+  double particle_contact_work() const { return 2.0 * 3.141592653589793 * particle_contact_work_; }
   HistorySample finish_preview() const { HistorySample h; h.time = t_; h.dt = dt_; h.energy = ledger(); return h; }
 
   // Read access for measurements and tests.
@@ -89,6 +91,9 @@ class Simulation {
   std::unique_ptr<PenaltyContact> contact_;
   std::unique_ptr<ParticleContact> particle_contact_;
   std::unique_ptr<FieldWriter> writer_;
+  std::unique_ptr<OutcomeMonitor> outcome_;  // shield scenes only
+  double next_outcome_check_ = 0;
+  std::string early_stop_;                   // why the run stopped before its end time
   // ledger accumulated by the loops (per radian)
   double kinetic_ = 0, internal_ = 0, internal_end_of_step_ = 0, hourglass_work_ = 0, contact_work_ = 0, momentum_z_ = 0;
   double particle_contact_work_ = 0;  // the particles' side of contact_work_

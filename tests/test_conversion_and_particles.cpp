@@ -121,34 +121,44 @@ TEST(ParticleContact, HeadOnCollisionRestitution) {
     const double expected = zeta == 0.0 ? 1.0 : std::exp(-(beta / w) * (M_PI - std::atan(2 * beta * w / (w * w - beta * beta))));
     std::printf("zeta %.1f: restitution %.4f, expected %.4f; ledger energy error %.2e\n", zeta, rebound, expected,
                 r.energy_error);
-    // A contact resolved in ~5 steps (omega dt = sqrt(0.4)): a few percent of discretisation error.
-    EXPECT_NEAR(rebound, expected, 0.06);
+    // A contact resolved in ~10 steps: a few percent of discretisation error.
+    EXPECT_NEAR(rebound, expected, 0.03);
     EXPECT_LT(r.energy_error, 1e-3);        // the ledger books the dashpot's work as contact energy
   }
 }
 
-// A particle dropped on a plate's face bounces off it without passing through, and the pair
-// conserves axial momentum (the plate is free: no held edge).
+// A particle dropped on a plate's face bounces off it without passing through, the pair
+// conserves axial momentum (the plate is free: no held edge), and the ledger balances. The plate's
+// faces (0.125 mm) resolve the particle (0.25 mm across): on faces as wide as the particle, the
+// point load rings grid-scale modes that the ledger follows only to second order (measured: 4%
+// with 0.25 mm faces, 0.7% with 0.125 mm, 0.5% with 0.0625 mm when the particle leaves).
 TEST(ParticleContact, ParticleBouncesOffAFace) {
   Scene scene = test::blocks_scene("bounce", 3.0);
   auto ball = block("ball", 2.0, 2.25, 0.3, 0.55, 1, 1, EosKind::linear, StrengthKind::elastic);
   ball.velocity_z = -200.0;
-  auto plate = block("plate", 0.0, 4.0, -1.0, 0.0, 16, 4, EosKind::linear, StrengthKind::elastic);
+  auto plate = block("plate", 0.0, 4.0, -1.0, 0.0, 32, 8, EosKind::linear, StrengthKind::elastic);
   scene.parts = {ball, plate};
   Simulation sim(scene, {});
   sim.begin();
   sim.convert_elements({0});
   const Totals start = totals(sim);
-  double lowest = 1;
-  while (sim.step()) lowest = std::min(lowest, sim.particles().z[0] - sim.particles().radius[0]);
+  const double e0 = sim.finish_preview().energy.total();
+  double lowest = 1, error_at_release = -1;
+  bool touched = false;
+  while (sim.step()) {
+    const ParticleStore& p = sim.particles();
+    lowest = std::min(lowest, p.z[0] - p.radius[0]);
+    if (p.z[0] - p.radius[0] < 0.0) touched = true;
+    if (touched && error_at_release < 0 && p.z[0] - p.radius[0] > 0.0 && p.vz[0] > 0)
+      error_at_release = std::abs(sim.finish_preview().energy.total() - e0) / e0;
+  }
   const RunResult r = sim.finish();
   ASSERT_EQ(r.status, "ok") << r.error;
   EXPECT_GT(sim.particles().vz[0], 50.0);  // it came back up
   EXPECT_GT(lowest, -0.05e-3);             // and never sank more than 0.05 mm into the face
   const Totals end = totals(sim);
   EXPECT_NEAR(end.momentum_z, start.momentum_z, 1e-9 * std::abs(start.momentum_z));
-  // The point load rings the coarse plate's grid-scale (hourglass) modes, which take a third of
-  // the energy; the ledger's kinetic/internal pairing is only second order for them (measured
-  // 1.8%). Bound: the 2% the issue sets for the Piekutowski ledgers.
-  EXPECT_LT(r.energy_error, 0.02);
+  std::printf("energy error when the particle leaves the face %.2e, at the end %.2e\n", error_at_release, r.energy_error);
+  ASSERT_GE(error_at_release, 0.0);
+  EXPECT_LT(error_at_release, 0.01);
 }

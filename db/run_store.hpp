@@ -1,0 +1,175 @@
+#pragma once
+// The SQLite store of campaigns, runs and their results (SPEC §6, §7): one file (default hvi.db),
+// shared by `hvi campaign`, `hvi ble` and `hvi serve`, each process with its own connection.
+//
+// - A run is keyed by input_hash(resolved input); put_run is insert-or-get, so a run whose hash is
+//   stored is reused, never duplicated, even when two processes race to store it.
+// - Every write is one transaction (WAL journal): a process killed at any moment (kill -9) leaves
+//   either the whole write or none of it, and the next open recovers the file.
+// - campaign_runs records each bisection step of a campaign velocity by its sequence number, so a
+//   resumed campaign replays its stored steps and continues from the first missing one.
+// - work_queue is the server's queue: claim_next hands one queued item to one worker, and
+//   requeue_stale returns the items of workers that died to the queue.
+//
+// One RunStore is one connection; its methods are serialised by a mutex, so threads may share
+// one, and separate RunStores (threads or processes) on one file are safe together.
+#include <chrono>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "input_hash.hpp"
+#include "sqlite.hpp"
+
+namespace hvi {
+
+// A campaign's or one of its velocities' state.
+enum class CampaignState { queued, running, done, cancelled, error };
+// A queue item's state; kind says what ref_id names.
+enum class WorkState { queued, running, done, cancelled };
+enum class WorkKind { campaign, run };
+
+std::string to_string(CampaignState state);
+std::string to_string(WorkState state);
+std::string to_string(WorkKind kind);
+// Throw StoreError naming the text when it is not one of the states/kinds above.
+CampaignState parse_campaign_state(std::string_view text);
+WorkState parse_work_state(std::string_view text);
+WorkKind parse_work_kind(std::string_view text);
+
+// What a finished run leaves, before it is stored. input is the resolved scene (every --set
+// applied, defaults filled) whose hash identifies the run.
+struct NewRun {
+  nlohmann::json input;
+  std::string solver_version;  // HVI_VERSION of the binary that ran it
+  std::string status = "ok";   // "ok" or "error" (SPEC §8)
+  std::string error;           // message when status is "error"
+  std::string outcome;         // perforation | spall | no_failure | error (SPEC §5); "" = none
+  nlohmann::json evidence;     // why the classifier chose the outcome; null when none
+  nlohmann::json measurements; // SPEC §8 measurements object; null when none
+  nlohmann::json result;       // the whole `hvi run --json` document
+  double wall_s = 0;
+};
+
+// Fills a NewRun from the `hvi run --json` document: status, error, outcome, evidence,
+// measurements and wall_s are read from it where present.
+NewRun new_run_from_json(const nlohmann::json& resolved_input, const nlohmann::json& run_json,
+                         std::string solver_version);
+
+struct StoredRun {
+  std::int64_t id = 0;
+  std::string input_hash;
+  nlohmann::json input;
+  std::string solver_version;
+  std::string status;
+  std::string error;
+  std::string outcome;  // "" when the run has none
+  nlohmann::json evidence;
+  nlohmann::json measurements;
+  nlohmann::json result;
+  double wall_s = 0;
+  std::string created_at;  // UTC, ISO 8601 with milliseconds ("2024-05-01T12:00:00.000Z")
+};
+
+struct Campaign {
+  std::int64_t id = 0;
+  std::string name;
+  nlohmann::json spec;  // the campaign document as submitted (resolved)
+  CampaignState state = CampaignState::queued;
+  std::string error;    // message when state is error
+  std::string created_at;
+  std::string updated_at;
+};
+
+// One velocity of a campaign's BLE curve: the bisection's current or final bracket.
+struct VelocityResult {
+  std::int64_t campaign_id = 0;
+  double velocity_km_s = 0;
+  CampaignState state = CampaignState::queued;
+  std::optional<double> d_c_mm;
+  std::optional<double> d_no_fail_mm;  // largest diameter seen not to fail
+  std::optional<double> d_fail_mm;     // smallest diameter seen to fail
+  int runs = 0;
+  std::optional<double> empirical_d_c_mm;  // Christiansen curve at this velocity
+  nlohmann::json anomalies = nlohmann::json::array();  // e.g. non-monotonic outcomes in d
+};
+
+// One bisection step of a campaign velocity and the run behind it.
+struct CampaignRun {
+  int sequence = 0;
+  double diameter_mm = 0;
+  StoredRun run;
+};
+
+struct WorkItem {
+  std::int64_t id = 0;
+  WorkKind kind = WorkKind::campaign;
+  std::int64_t ref_id = 0;  // campaigns.id or runs.id, by kind
+  WorkState state = WorkState::queued;
+  std::string claimed_by;   // worker name; "" when unclaimed
+  std::string claimed_at;
+  std::string updated_at;
+};
+
+class RunStore {
+ public:
+  static constexpr int schema_version = 1;  // PRAGMA user_version of the file this code writes
+
+  // Opens or creates the file, in WAL mode with foreign keys on; creates the schema when absent
+  // (idempotent, safe against a concurrent opener). Throws StoreError when the file is not a
+  // database or carries a newer schema than this binary knows.
+  explicit RunStore(const std::string& path = "hvi.db",
+                    std::chrono::milliseconds busy_timeout = std::chrono::seconds(30));
+
+  const std::string& path() const { return db_.path(); }
+
+  // Runs.
+  std::optional<StoredRun> find_run(const std::string& input_hash);
+  std::optional<StoredRun> get_run(std::int64_t id);
+  // Insert-or-get in one transaction: when a run with the same input hash is already stored, that
+  // row is returned unchanged (the first stored result wins).
+  StoredRun put_run(const NewRun& run);
+
+  // Campaigns.
+  std::int64_t create_campaign(const std::string& name, const nlohmann::json& spec);
+  std::optional<Campaign> get_campaign(std::int64_t id);
+  std::vector<Campaign> list_campaigns();  // by id
+  // Throws StoreError when no campaign has this id.
+  void set_campaign_state(std::int64_t id, CampaignState state, const std::string& error = "");
+
+  // Velocity results: insert or replace the row of (campaign_id, velocity_km_s). Velocities are
+  // matched exactly, so pass the same double the campaign spec gave.
+  void upsert_velocity(const VelocityResult& result);
+  std::vector<VelocityResult> velocities_of(std::int64_t campaign_id);  // by velocity
+
+  // Records bisection step `sequence` of (campaign, velocity). Idempotent: linking the same step to
+  // the same run and diameter again is a no-op; linking it to a different one throws StoreError
+  // (a resumed bisection must replay the same steps).
+  void link_run(std::int64_t campaign_id, double velocity_km_s, int sequence, double diameter_mm,
+                std::int64_t run_id);
+  std::vector<CampaignRun> runs_of(std::int64_t campaign_id, double velocity_km_s);  // by sequence
+
+  // Work queue.
+  std::int64_t enqueue(WorkKind kind, std::int64_t ref_id);
+  // Atomically claims the oldest queued item for worker: no two connections get the same item.
+  std::optional<WorkItem> claim_next(const std::string& worker);
+  std::optional<WorkItem> get_work(std::int64_t id);
+  // A worker still on an item says so, so requeue_stale leaves it alone.
+  void heartbeat(std::int64_t id);
+  // Ends an item: state is done or cancelled (a queued item may be cancelled before any claim).
+  void finish(std::int64_t id, WorkState state = WorkState::done);
+  // Returns to the queue every running item not updated for older_than (its worker was killed);
+  // returns how many. A server starting alone on the file may pass 0 to requeue them all.
+  int requeue_stale(std::chrono::seconds older_than);
+
+ private:
+  std::mutex mutex_;
+  Database db_;
+};
+
+}  // namespace hvi

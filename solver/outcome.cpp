@@ -1,0 +1,165 @@
+#include "outcome.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "simulation.hpp"
+
+namespace hvi {
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// Material must be this far beyond the wall's rear face (or below the plate body) to count as
+// having crossed or detached: a tenth of a millimetre, far above contact penetrations.
+constexpr double kMargin = 0.1e-3;
+// The wall must stay quiet this long after its kinetic energy peaked before it counts as settled.
+constexpr double kSettleTime = 2e-6;
+
+int part_index(const Scene& scene, const std::string& name) {
+  for (std::size_t i = 0; i < scene.parts.size(); ++i)
+    if (scene.parts[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+}  // namespace
+
+std::vector<char> plate_body(const Simulation& sim, int part) {
+  const Scene& scene = sim.scene();
+  const NodeStore& nodes = sim.nodes();
+  const ElementStore& elems = sim.elements();
+  const double edge = 0.999 * scene.parts[part].radius;
+  std::vector<std::vector<int>> node_elems(nodes.size());
+  std::vector<int> stack;
+  std::vector<char> in_plate(elems.size(), 0);
+  for (int e = 0; e < elems.size(); ++e) {
+    if (elems.part[e] != part || !elems.alive[e]) continue;
+    for (int n : elems.nodes[e]) {
+      node_elems[n].push_back(e);
+      if (nodes.r[n] >= edge && !in_plate[e]) { in_plate[e] = 1; stack.push_back(e); }
+    }
+  }
+  while (!stack.empty()) {
+    const int e = stack.back();
+    stack.pop_back();
+    for (int n : elems.nodes[e])
+      for (int other : node_elems[n])
+        if (!in_plate[other]) { in_plate[other] = 1; stack.push_back(other); }
+  }
+  return in_plate;
+}
+
+OutcomeMonitor::OutcomeMonitor(const Simulation& sim) {
+  const Scene& scene = sim.scene();
+  wall_ = part_index(scene, scene.classify.wall);
+  if (wall_ >= 0) rear_z0_ = scene.parts[wall_].front_z - scene.parts[wall_].thickness;
+}
+
+std::string OutcomeMonitor::check(const Simulation& sim) {
+  if (wall_ < 0) return {};
+  const Scene& scene = sim.scene();
+  const NodeStore& nodes = sim.nodes();
+  const ElementStore& elems = sim.elements();
+  const ParticleStore& particles = sim.particles();
+  const double t_us = (sim.time() - sim.time_of_impact()) * 1e6;
+  const std::vector<char> body = plate_body(sim, wall_);
+
+  // The plate body: its lowest point, whether it still reaches the axis, its kinetic energy.
+  std::vector<char> body_node(nodes.size(), 0);
+  for (int e = 0; e < elems.size(); ++e)
+    if (body[e])
+      for (int n : elems.nodes[e]) body_node[n] = 1;
+  double body_min_r = std::numeric_limits<double>::max(), body_min_z = std::numeric_limits<double>::max(), ke = 0;
+  for (int n = 0; n < nodes.size(); ++n) {
+    if (!body_node[n]) continue;
+    body_min_r = std::min(body_min_r, nodes.r[n]);
+    body_min_z = std::min(body_min_z, nodes.z[n]);
+    ke += 0.5 * nodes.mass[n] * (nodes.vr[n] * nodes.vr[n] + nodes.vz[n] * nodes.vz[n]);
+  }
+  if (ke > peak_wall_ke_) { peak_wall_ke_ = ke; peak_time_ = sim.time(); }
+  const double rear = std::min(rear_z0_, body_min_z);  // the rear face, bulged or not
+
+  // A hole through the wall: the plate body no longer reaches the axis (normal impact: the hole
+  // is centred on it). Only then can material have passed through.
+  const bool hole = body_min_r > kMargin && body_min_r < std::numeric_limits<double>::max();
+  if (!perforation_ && hole) {
+    // (1) material of other parts beyond the rear face, inside the hole's radius: it came through.
+    OutcomeEvidence ev;
+    double deepest = rear - kMargin;
+    auto consider = [&](double r, double z, double m, int part) {
+      if (part == wall_ || z >= rear - kMargin || r >= body_min_r) return;
+      ev.mass_g += kTwoPi * m * 1e3;
+      ++ev.count;
+      if (z < deepest) { deepest = z; ev.r_mm = r * 1e3; ev.z_mm = z * 1e3; ev.material = scene.parts[part].name; }
+    };
+    for (int i = 0; i < particles.size(); ++i)
+      consider(particles.r[i], particles.z[i], particles.mass[i], particles.part[i]);
+    for (int e = 0; e < elems.size(); ++e) {
+      if (!elems.alive[e] || elems.part[e] == wall_) continue;
+      double r = 0, z = 0;
+      for (int n : elems.nodes[e]) { r += 0.25 * nodes.r[n]; z += 0.25 * nodes.z[n]; }
+      consider(r, z, elems.mass[e], elems.part[e]);
+    }
+    if (ev.count > 0) {
+      ev.criterion = "material passed the wall's rear face through a hole";
+      ev.time_us = t_us;
+      perforation_ = ev;
+    } else {
+      // (2) the hole itself: through the wall's whole thickness.
+      OutcomeEvidence hole;
+      hole.criterion = "hole through the wall's thickness";
+      hole.material = scene.parts[wall_].name;
+      hole.hole_diameter_mm = 2e3 * body_min_r;
+      hole.r_mm = body_min_r * 1e3;
+      hole.z_mm = rear * 1e3;
+      hole.time_us = t_us;
+      perforation_ = hole;
+    }
+    perforation_->hole_diameter_mm = 2e3 * body_min_r;
+  }
+
+  if (!spall_) {
+    // Wall material that has left the plate body beyond its rear face, moving away from it.
+    OutcomeEvidence ev;
+    auto consider = [&](double r, double z, double vz, double m) {
+      if (z >= rear - kMargin || vz >= 0.0) return;
+      ev.mass_g += kTwoPi * m * 1e3;
+      if (ev.count++ == 0 || z < ev.z_mm * 1e-3) { ev.r_mm = r * 1e3; ev.z_mm = z * 1e3; }
+    };
+    for (int i = 0; i < particles.size(); ++i)
+      if (particles.part[i] == wall_) consider(particles.r[i], particles.z[i], particles.vz[i], particles.mass[i]);
+    for (int e = 0; e < elems.size(); ++e) {
+      if (!elems.alive[e] || elems.part[e] != wall_ || body[e]) continue;
+      double r = 0, z = 0, vz = 0;
+      for (int n : elems.nodes[e]) { r += 0.25 * nodes.r[n]; z += 0.25 * nodes.z[n]; vz += 0.25 * nodes.vz[n]; }
+      consider(r, z, vz, elems.mass[e]);
+    }
+    if (ev.count > 0) {
+      ev.criterion = "wall material detached from its rear face, moving away";
+      ev.material = scene.parts[wall_].name;
+      ev.time_us = t_us;
+      spall_ = ev;
+    }
+  }
+
+  if (!scene.classify.stop_when_decided) return {};
+  if (perforation_) return "perforation";
+  // Settled: the wall was hit, and its kinetic energy has decayed to a small fraction of its peak
+  // for a while (SPEC §5: "the rear wall's kinetic energy has decayed").
+  if (peak_wall_ke_ > 0 && ke < scene.classify.settled_fraction * peak_wall_ke_ && sim.time() - peak_time_ > kSettleTime)
+    return "wall_settled";
+  return {};
+}
+
+std::string OutcomeMonitor::outcome() const {
+  if (perforation_) return "perforation";
+  if (spall_) return "spall";
+  return "no_failure";
+}
+
+std::optional<OutcomeEvidence> OutcomeMonitor::evidence() const {
+  if (perforation_) return perforation_;
+  return spall_;
+}
+
+}  // namespace hvi

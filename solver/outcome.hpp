@@ -1,0 +1,37 @@
+#pragma once
+// Outcome classification of shield runs (SPEC §5) and the termination it allows: a run stops
+// once perforation is seen, or once the wall has settled, and says why.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "run_result.hpp"
+
+namespace hvi {
+
+class Simulation;
+
+// Live elements of `part` connected through shared nodes to its outer edge (r >= 0.999 radius):
+// "the plate", as opposed to fragments that came loose. One flag per element.
+std::vector<char> plate_body(const Simulation& sim, int part);
+
+class OutcomeMonitor {
+ public:
+  explicit OutcomeMonitor(const Simulation& sim);
+
+  // Looks at the state now; returns a stop reason once the outcome is decided ("perforation",
+  // "wall_settled"), or an empty string.
+  std::string check(const Simulation& sim);
+
+  // The outcome for a run that ended ok, with its evidence.
+  std::string outcome() const;
+  std::optional<OutcomeEvidence> evidence() const;
+
+ private:
+  int wall_ = -1;
+  double rear_z0_ = 0;         // initial rear face
+  double peak_wall_ke_ = 0, peak_time_ = 0;
+  std::optional<OutcomeEvidence> perforation_, spall_;
+};
+
+}  // namespace hvi
