@@ -54,7 +54,10 @@ void ParticleContact::build_particle_grid(const ParticleStore& particles) {
     z0 = std::min(z0, particles.z[i]); z1 = std::max(z1, particles.z[i]);
     rmax = std::max(rmax, particles.nominal_radius[i]);
   }
-  const GridShape g = grid_shape(r0, r1, z0, z1, 2.0 * rmax);
+  // Cells at least a particle diameter wide, and no more cells than twice the particles (a cloud
+  // spread over a large region would otherwise cost its empty cells every step).
+  const double sparse_cell = std::sqrt((r1 - r0 + 2 * rmax) * (z1 - z0 + 2 * rmax) / (2.0 * np));
+  const GridShape g = grid_shape(r0, r1, z0, z1, std::max(2.0 * rmax, sparse_cell));
   p_cell_ = g.cell; p_r0_ = g.r0; p_z0_ = g.z0; p_nr_ = g.nr; p_nz_ = g.nz;
   p_start_.assign(static_cast<std::size_t>(p_nr_) * p_nz_ + 1, 0);
   auto cell_of = [&](int i) {
@@ -65,62 +68,67 @@ void ParticleContact::build_particle_grid(const ParticleStore& particles) {
   for (int i = 0; i < np; ++i) p_start_[cell_of(i) + 1]++;
   for (std::size_t c = 1; c < p_start_.size(); ++c) p_start_[c] += p_start_[c - 1];
   p_items_.resize(np);
+  p_slot_.resize(np);
+  p_cell_of_.resize(np);
   p_fill_.assign(p_start_.begin(), p_start_.end() - 1);
-  for (int i = 0; i < np; ++i) p_items_[p_fill_[cell_of(i)]++] = i;
+  for (int i = 0; i < np; ++i) {
+    const std::size_t c = cell_of(i);
+    p_cell_of_[i] = static_cast<int>(c);
+    p_slot_[i] = p_fill_[c];
+    p_items_[p_fill_[c]++] = i;
+  }
 }
 
 int ParticleContact::particle_pairs(ParticleStore& P, double dt) {
   int touching = 0;
-  for (int cj = 0; cj < p_nz_; ++cj) {
-    for (int ci = 0; ci < p_nr_; ++ci) {
-      const std::size_t c = static_cast<std::size_t>(cj) * p_nr_ + ci;
-      for (int a = p_start_[c]; a < p_start_[c + 1]; ++a) {
-        const int i = p_items_[a];
-        // Each pair once: this cell (later items) and four of its eight neighbours.
-        static const int offsets[5][2] = {{0, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}};
-        for (const auto& off : offsets) {
-          const int ni = ci + off[0], nj = cj + off[1];
-          if (ni < 0 || nj < 0 || ni >= p_nr_ || nj >= p_nz_) continue;
-          const std::size_t nc = static_cast<std::size_t>(nj) * p_nr_ + ni;
-          for (int b = (nc == c ? a + 1 : p_start_[nc]); b < p_start_[nc + 1]; ++b) {
-            const int j = p_items_[b];
-            const double dr = P.r[j] - P.r[i], dz = P.z[j] - P.z[i];
-            const double d2 = dr * dr + dz * dz, reach = P.radius[i] + P.radius[j];
-            const double vr = P.vr[j] - P.vr[i], vz = P.vz[j] - P.vz[i];
-            if (d2 >= reach * reach) {
-              // Not touching: keep the step small enough that an approaching pair cannot jump in.
-              const double d = std::sqrt(d2);
-              const double closing = -(vr * dr + vz * dz) / d;
-              if (closing > 0 && d - reach < closing * 2.0 * dt)
-                dt_limit_ = std::min({dt_limit_, kContactStepFraction * dt_stiffness_,
-                                      params_.closing_fraction * std::min(P.nominal_radius[i], P.nominal_radius[j]) / closing});
-              continue;
-            }
-            const double d = std::sqrt(d2);
-            if (d <= 0) continue;
-            const double nr = dr / d, nz = dz / d;
-            const double closing_now = -(vr * nr + vz * nz);
-            double overlap = reach - d;
-            const double excess = overlap - earned_overlap(i, closing_now, dt) - earned_overlap(j, closing_now, dt);
-            if (excess > 0) {
-              // Overlap that no motion produced (a face or particle appeared inside it): the two
-              // radii give it up instead of a spring releasing energy nobody stored.
-              shrink(P, i, 0.5 * excess);
-              shrink(P, j, 0.5 * excess);
-              overlap = P.radius[i] + P.radius[j] - d;
-              if (overlap <= 0) continue;
-            }
-            note_overlap(i, overlap);
-            note_overlap(j, overlap);
-            const double m_red = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
-            const PairForce f = contact_law(params_, overlap, nr, nz, vr, vz, m_red, dt, dt_stiffness_);
-            P.fr[j] += f.fr; P.fz[j] += f.fz;
-            P.fr[i] -= f.fr; P.fz[i] -= f.fz;
-            const double closing = -(vr * nr + vz * nz);
-            if (closing > 0) dt_limit_ = std::min(dt_limit_, params_.closing_fraction * std::min(P.nominal_radius[i], P.nominal_radius[j]) / closing);
-            ++touching;
-          }
+  // Each pair once: later particles of the same cell, and particles of four of the eight
+  // neighbour cells. The loop runs over particles, not cells, so empty cells cost nothing.
+  static const int offsets[5][2] = {{0, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+  for (int i = 0; i < P.size(); ++i) {
+    const int c = p_cell_of_[i];
+    const int ci = c % p_nr_, cj = c / p_nr_;
+    for (const auto& off : offsets) {
+      const int ni = ci + off[0], nj = cj + off[1];
+      if (ni < 0 || nj < 0 || ni >= p_nr_ || nj >= p_nz_) continue;
+      const std::size_t nc = static_cast<std::size_t>(nj) * p_nr_ + ni;
+      const int first = static_cast<int>(nc) == c ? p_slot_[i] + 1 : p_start_[nc];
+      for (int b = first; b < p_start_[nc + 1]; ++b) {
+        const int j = p_items_[b];
+        const double dr = P.r[j] - P.r[i], dz = P.z[j] - P.z[i];
+        const double d2 = dr * dr + dz * dz, reach = P.radius[i] + P.radius[j];
+        const double vr = P.vr[j] - P.vr[i], vz = P.vz[j] - P.vz[i];
+        if (d2 >= reach * reach) {
+          // Not touching: keep the step small enough that an approaching pair cannot jump in.
+          const double d = std::sqrt(d2);
+          const double closing = -(vr * dr + vz * dz) / d;
+          if (closing > 0 && d - reach < closing * 2.0 * dt)
+            dt_limit_ = std::min({dt_limit_, kContactStepFraction * dt_stiffness_,
+                                  params_.closing_fraction * std::min(P.nominal_radius[i], P.nominal_radius[j]) / closing});
+          continue;
         }
+        const double d = std::sqrt(d2);
+        if (d <= 0) continue;
+        const double nr = dr / d, nz = dz / d;
+        const double closing_now = -(vr * nr + vz * nz);
+        double overlap = reach - d;
+        const double excess = overlap - earned_overlap(i, closing_now, dt) - earned_overlap(j, closing_now, dt);
+        if (excess > 0) {
+          // Overlap that no motion produced (a face or particle appeared inside it): the two
+          // radii give it up instead of a spring releasing energy nobody stored.
+          shrink(P, i, 0.5 * excess);
+          shrink(P, j, 0.5 * excess);
+          overlap = P.radius[i] + P.radius[j] - d;
+          if (overlap <= 0) continue;
+        }
+        note_overlap(i, overlap);
+        note_overlap(j, overlap);
+        const double m_red = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
+        const PairForce f = contact_law(params_, overlap, nr, nz, vr, vz, m_red, dt, dt_stiffness_);
+        P.fr[j] += f.fr; P.fz[j] += f.fz;
+        P.fr[i] -= f.fr; P.fz[i] -= f.fz;
+        const double closing = -(vr * nr + vz * nz);
+        if (closing > 0) dt_limit_ = std::min(dt_limit_, params_.closing_fraction * std::min(P.nominal_radius[i], P.nominal_radius[j]) / closing);
+        ++touching;
       }
     }
   }

@@ -76,6 +76,7 @@ class ParticleContact {
   double p_cell_ = 0, p_r0_ = 0, p_z0_ = 0;
   int p_nr_ = 0, p_nz_ = 0;
   std::vector<int> p_start_, p_items_, p_fill_;
+  std::vector<int> p_slot_, p_cell_of_;  // per particle: its place in p_items_, its cell
   // face grid over every part's surface segments: (part, segment) pairs
   double f_cell_ = 0, f_r0_ = 0, f_z0_ = 0;
   int f_nr_ = 0, f_nz_ = 0;
