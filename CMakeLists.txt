@@ -29,11 +29,12 @@ target_compile_definitions(hvi_solver PUBLIC
   HVI_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs"
   HVI_VERSION="${PROJECT_VERSION}")
 
-# The campaign library: empirical ballistic limit equations and the critical-diameter search (SPEC §6).
+# The campaign library: empirical ballistic limit equations, the critical-diameter search, and the
+# campaign runner over the store (SPEC §6).
 file(GLOB HVI_CAMPAIGN_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/campaign/*.cpp)
 add_library(hvi_campaign STATIC ${HVI_CAMPAIGN_SOURCES})
 target_include_directories(hvi_campaign PUBLIC ${CMAKE_SOURCE_DIR}/campaign)
-target_link_libraries(hvi_campaign PUBLIC hvi_solver)
+target_link_libraries(hvi_campaign PUBLIC hvi_solver hvi_db)
 
 # The store: campaigns, runs and the work queue in one SQLite file (SPEC §6, §7).
 file(GLOB HVI_DB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/db/*.cpp)

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "campaign_commands.hpp"
 #include "config_error.hpp"
 #include "run_result_json.hpp"
 #include "scene_io.hpp"
@@ -22,8 +23,8 @@ constexpr int exit_ok = 0, exit_run_error = 1, exit_bad_input = 2;
 
 const char* const usage =
     "usage: hvi run SCENE.json [--set key.path=value ...] [--out DIR] [--json]\n"
-    "       hvi campaign CAMPAIGN.json [--db FILE] [--jobs N] [--set key.path=value ...]\n"
-    "       hvi ble [--db FILE] [--campaign ID] [--json]\n"
+    "       hvi campaign CAMPAIGN.json [--db FILE] [--jobs N] [--set key.path=value ...] [--out DIR]\n"
+    "       hvi ble [--db FILE] [--campaign ID] [--json] [--svg FILE]\n"
     "       hvi serve [--db FILE] [--host 127.0.0.1] [--port 8080] [--workers N]\n"
     "       hvi validate piekutowski [--jobs N] [--out DIR] [--set key.path=value ...] [--json]\n"
     "       hvi --version | help\n"
@@ -194,12 +195,14 @@ int main(int argc, char** argv) {
     return exit_ok;
   }
   if (command == "help" || command == "--help" || command == "-h") {
-    std::cout << usage << "\n" << hvi::cli::validate_help;
+    std::cout << usage << "\n" << hvi::cli::campaign_help << "\n" << hvi::cli::validate_help;
     return exit_ok;
   }
   if (command == "run") return command_run({args.begin() + 1, args.end()});
   if (command == "validate") return hvi::cli::command_validate({args.begin() + 1, args.end()});
-  if (command == "campaign" || command == "ble" || command == "serve" || command == "study") {
+  if (command == "campaign") return hvi::cli::command_campaign({args.begin() + 1, args.end()});
+  if (command == "ble") return hvi::cli::command_ble({args.begin() + 1, args.end()});
+  if (command == "serve" || command == "study") {
     std::cerr << "hvi: " << command << ": not implemented yet\n";
     return exit_bad_input;
   }

@@ -70,10 +70,11 @@ std::string OutcomeMonitor::check(const Simulation& sim) {
     if (body[e])
       for (int n : elems.nodes[e]) body_node[n] = 1;
   double body_min_r = std::numeric_limits<double>::max(), body_min_z = std::numeric_limits<double>::max(), ke = 0;
+  double rear_vz = 0;  // axial velocity of the body's lowest point (the bulge's tip)
   for (int n = 0; n < nodes.size(); ++n) {
     if (!body_node[n]) continue;
     body_min_r = std::min(body_min_r, nodes.r[n]);
-    body_min_z = std::min(body_min_z, nodes.z[n]);
+    if (nodes.z[n] < body_min_z) { body_min_z = nodes.z[n]; rear_vz = nodes.vz[n]; }
     ke += 0.5 * nodes.mass[n] * (nodes.vr[n] * nodes.vr[n] + nodes.vz[n] * nodes.vz[n]);
   }
   if (ke > peak_wall_ke_) { peak_wall_ke_ = ke; peak_time_ = sim.time(); }
@@ -119,10 +120,14 @@ std::string OutcomeMonitor::check(const Simulation& sim) {
   }
 
   if (!spall_) {
-    // Wall material that has left the plate body beyond its rear face, moving away from it.
+    // Wall material that has left the plate body beyond its rear face and moves away from it
+    // faster than the face itself. Its centre must be a whole element beyond the face: a rear-face
+    // element that has just converted sits half an element out at its centroid, which is not yet
+    // a detachment, and only material that keeps separating gets that far.
+    const double gap = std::max(kMargin, scene.mesh.size);
     OutcomeEvidence ev;
     auto consider = [&](double r, double z, double vz, double m) {
-      if (z >= rear - kMargin || vz >= 0.0) return;
+      if (z >= rear - gap || vz >= std::min(0.0, rear_vz)) return;
       ev.mass_g += kTwoPi * m * 1e3;
       if (ev.count++ == 0 || z < ev.z_mm * 1e-3) { ev.r_mm = r * 1e3; ev.z_mm = z * 1e3; }
     };

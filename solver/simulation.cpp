@@ -634,6 +634,11 @@ bool Simulation::step() {
     early_stop_ = outcome_->check(*this);
     if (!early_stop_.empty()) return false;
   }
+  if (options_.cancelled && options_.cancelled()) {
+    fail("cancelled");
+    cancelled_ = true;
+    return false;
+  }
   if (options_.progress && Clock::now() - last_progress_ > std::chrono::seconds(2)) {
     options_.progress(t_ - t_impact_, t_end_ - t_impact_);
     last_progress_ = Clock::now();
@@ -643,7 +648,7 @@ bool Simulation::step() {
 
 RunResult Simulation::finish() {
   const double loop_s = std::chrono::duration<double>(Clock::now() - loop_start_).count();
-  result_.stop_reason = result_.status != "ok" ? "error" : early_stop_.empty() ? "end_time" : early_stop_;
+  result_.stop_reason = cancelled_ ? "cancelled" : result_.status != "ok" ? "error" : early_stop_.empty() ? "end_time" : early_stop_;
   if (outcome_) {
     if (result_.status == "ok") {
       if (early_stop_.empty()) outcome_->check(*this);  // the final state counts too

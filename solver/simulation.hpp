@@ -50,6 +50,10 @@ class Simulation {
   const NodeStore& nodes() const { return nodes_; }
   const ElementStore& elements() const { return elems_; }
   const ParticleStore& particles() const { return particles_; }
+  // Write access for tests that construct a state (e.g. a detached fragment) and judge it; never
+  // used by the solver's own code paths.
+  NodeStore& nodes_for_test() { return nodes_; }
+  ParticleStore& particles_for_test() { return particles_; }
   // Converts the given live elements to particles now (as if they had failed by distortion).
   // Tests use it to check conservation through conversion.
   void convert_elements(const std::vector<int>& elements);
@@ -94,6 +98,7 @@ class Simulation {
   std::unique_ptr<OutcomeMonitor> outcome_;  // shield scenes only
   double next_outcome_check_ = 0;
   std::string early_stop_;                   // why the run stopped before its end time
+  bool cancelled_ = false;                   // RunOptions::cancelled said stop
   // ledger accumulated by the loops (per radian)
   double kinetic_ = 0, internal_ = 0, internal_end_of_step_ = 0, hourglass_work_ = 0, contact_work_ = 0, momentum_z_ = 0;
   double particle_contact_work_ = 0;  // the particles' side of contact_work_

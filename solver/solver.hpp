@@ -12,6 +12,9 @@ struct RunOptions {
   std::string output_dir;  // where run.h5 / run.xdmf go; empty: no field output
   // Called now and then with (simulated time, end time); progress lines go to stderr, never stdout.
   std::function<void(double, double)> progress;
+  // Asked every cycle; once it returns true the run stops with status "error", stop_reason
+  // "cancelled" (a cancelled run is never a result, so callers do not store it).
+  std::function<bool()> cancelled;
 };
 
 // Runs one scene to its end (or until it stops with status "error"). Never throws for a numerical

@@ -1,0 +1,167 @@
+// `hvi campaign` and `hvi ble` (SPEC §6, §8): run or resume a ballistic-limit campaign into the
+// store, and print the stored curves.
+#include "campaign_commands.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "ble_report.hpp"
+#include "campaign_runner.hpp"
+#include "campaign_spec.hpp"
+#include "cli_options.hpp"
+#include "run_store.hpp"
+
+namespace hvi::cli {
+
+const char* const campaign_help =
+    "campaign: for each velocity of CAMPAIGN.json (docs/campaign-format.md) finds the critical\n"
+    "diameter by simulation (probe from the Christiansen estimate, then bisection), N velocities at a\n"
+    "time (--jobs, default: cores), storing every run in the SQLite file (--db, default hvi.db).\n"
+    "Runs already stored with the same resolved input are reused; the same document run again\n"
+    "resumes its campaign (after a kill too). Progress on stderr; the BLE table on stdout; the\n"
+    "curve also in DIR/ble.json and DIR/ble.svg (--out, default out/campaign/<name>).\n"
+    "Ctrl-C stops the running solves and leaves the campaign cancelled (run the command again to\n"
+    "resume). Exit status: 0 done, 1 error or cancelled, 2 bad input.\n"
+    "ble: prints a stored campaign's curve (--campaign ID, default the latest) as a table, or as\n"
+    "JSON with --json; --svg FILE writes the plot. Exit status 0, 2 when there is no such campaign.\n";
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr int exit_ok = 0, exit_failed = 1, exit_bad_input = 2;
+
+std::atomic<bool> interrupted{false};
+extern "C" void on_interrupt(int) { interrupted.store(true); }
+
+void write_text_atomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+}  // namespace
+
+int command_campaign(const std::vector<std::string>& args) {
+  std::string path, db = "hvi.db", out_dir;
+  std::vector<std::string> overrides;
+  int jobs = 0;
+  CampaignSpec spec;
+  try {
+    OptionCursor o(args, "campaign");
+    while (o.next()) {
+      if (o.is("--db")) db = o.value();
+      else if (o.is("--jobs")) jobs = o.positive_int(256);
+      else if (o.is("--set")) overrides.push_back(o.value());
+      else if (o.is("--out")) out_dir = o.value();
+      else if (o.is_option()) o.unknown();
+      else if (path.empty()) path = o.arg();
+      else throw ConfigError(o.arg(), "unexpected argument (one campaign file)");
+    }
+    if (path.empty()) throw ConfigError("CAMPAIGN.json", "missing (hvi campaign CAMPAIGN.json ...)");
+    if (db.empty()) throw ConfigError("--db", "must not be empty");
+    spec = load_campaign(path, overrides);
+    if (out_dir.empty()) out_dir = (fs::path("out") / "campaign" / spec.name).string();
+  } catch (const ConfigError& e) {
+    std::cerr << "hvi: error: " << e.what() << "\n";
+    return exit_bad_input;
+  }
+
+  try {
+    RunStore store(db);
+    const std::int64_t id = create_or_find_campaign(store, spec);
+    std::cerr << "campaign " << id << " (" << spec.name << "): " << spec.velocities_km_s.size()
+              << " velocities, bracket [" << spec.d_lo_mm << ", " << spec.d_hi_mm << "] mm, tolerance "
+              << spec.tolerance_mm << " mm, store " << db << "\n";
+    std::signal(SIGINT, on_interrupt);
+    std::signal(SIGTERM, on_interrupt);
+    std::mutex err_mutex;
+    CampaignOptions options;
+    options.jobs = jobs;
+    options.cancel = &interrupted;
+    options.progress = [&](const std::string& line) {
+      std::lock_guard lock(err_mutex);
+      std::cerr << line << std::endl;
+    };
+    const CampaignState state = run_campaign(store, id, options);
+    const json doc = ble_document(store, id);
+    std::error_code ec;
+    fs::create_directories(out_dir, ec);
+    if (!ec) {
+      write_text_atomically(fs::path(out_dir) / "ble.json", doc.dump(2) + "\n");
+      write_text_atomically(fs::path(out_dir) / "ble.svg", ble_plot_svg(doc));
+    } else {
+      std::cerr << "hvi: warning: cannot create " << out_dir << ": " << ec.message() << "\n";
+    }
+    std::cout << ble_table(doc);
+    if (state == CampaignState::done) {
+      if (!ec) std::cerr << "curve written to " << (fs::path(out_dir) / "ble.svg").string() << " and ble.json\n";
+      return exit_ok;
+    }
+    std::cerr << "hvi: campaign " << id << " ended " << to_string(state)
+              << (doc.contains("error") ? ": " + doc["error"].get<std::string>() : std::string())
+              << (state == CampaignState::cancelled ? " (run the same command again to resume)" : "") << "\n";
+    return exit_failed;
+  } catch (const std::exception& e) {
+    std::cerr << "hvi: error: " << e.what() << "\n";
+    return exit_failed;
+  }
+}
+
+int command_ble(const std::vector<std::string>& args) {
+  std::string db = "hvi.db", svg;
+  long long campaign = 0;
+  bool as_json = false;
+  try {
+    OptionCursor o(args, "ble");
+    while (o.next()) {
+      if (o.is("--db")) db = o.value();
+      else if (o.is("--campaign")) campaign = o.positive_int(1 << 30);
+      else if (o.is("--json")) as_json = true;
+      else if (o.is("--svg")) svg = o.value();
+      else if (o.is_option()) o.unknown();
+      else throw ConfigError(o.arg(), "unexpected argument");
+    }
+    if (!fs::exists(db)) throw ConfigError("--db", "no store at " + db);
+  } catch (const ConfigError& e) {
+    std::cerr << "hvi: error: " << e.what() << "\n";
+    return exit_bad_input;
+  }
+  try {
+    RunStore store(db);
+    if (campaign == 0) {
+      const auto all = store.list_campaigns();
+      if (all.empty()) {
+        std::cerr << "hvi: error: --db: no campaigns stored in " << db << "\n";
+        return exit_bad_input;
+      }
+      campaign = all.back().id;
+    } else if (!store.get_campaign(campaign)) {
+      std::cerr << "hvi: error: --campaign: no campaign " << campaign << " in " << db << "\n";
+      return exit_bad_input;
+    }
+    const json doc = ble_document(store, campaign);
+    if (!svg.empty()) write_text_atomically(svg, ble_plot_svg(doc));
+    if (as_json)
+      std::cout << doc.dump(2) << std::endl;
+    else
+      std::cout << ble_table(doc);
+    return exit_ok;
+  } catch (const std::exception& e) {
+    std::cerr << "hvi: error: " << e.what() << "\n";
+    return exit_failed;
+  }
+}
+
+}  // namespace hvi::cli

@@ -1,0 +1,307 @@
+#include "campaign_runner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "bisection.hpp"
+#include "input_hash.hpp"
+#include "run_result_json.hpp"
+#include "scene_io.hpp"
+#include "solver.hpp"
+
+namespace hvi {
+namespace {
+
+using nlohmann::json;
+
+// The verdict a stored run gives the search (SPEC §5: failure = perforation or spall; an error is
+// never an outcome).
+RunOutcome verdict_of(const StoredRun& run) {
+  if (run.status != "ok") return RunOutcome::errored(run.error.empty() ? "run in error" : run.error);
+  if (run.outcome == "perforation" || run.outcome == "spall") return RunOutcome::failed();
+  if (run.outcome == "no_failure") return RunOutcome::held();
+  return RunOutcome::errored("run has no outcome (is classify.enabled on?)");
+}
+
+std::string format(const char* fmt, auto... args) {
+  char text[512];
+  std::snprintf(text, sizeof text, fmt, args...);
+  return text;
+}
+
+// One velocity's search and its place in the campaign.
+struct VelocityWork {
+  double velocity_km_s = 0;
+  std::optional<CriticalDiameterSearch> search;
+  int next_sequence = 0;
+  bool busy = false;
+  double empirical_mm = std::nan("");
+  double wall_s = 0;
+};
+
+// Runs still to go, for the progress line: the bisection of the current edge, or of the whole
+// bracket plus two probes when no edge is known yet (bisection.hpp states both costs).
+int runs_planned(const VelocityWork& w) {
+  const BisectionResult r = w.search->result();
+  if (r.status != SearchStatus::running) return r.runs;
+  const BisectionParams& p = w.search->params();
+  const double width = r.no_fail_mm && r.fail_mm ? *r.fail_mm - *r.no_fail_mm : p.d_hi_mm - p.d_lo_mm;
+  const int bisections = width > p.tolerance_mm ? static_cast<int>(std::floor(std::log2(width / p.tolerance_mm))) + 1 : 0;
+  return r.runs + bisections + (r.no_fail_mm && r.fail_mm ? 0 : 2);
+}
+
+VelocityResult velocity_result(std::int64_t campaign_id, const VelocityWork& w, CampaignState state) {
+  const BisectionResult r = w.search->result();
+  VelocityResult v;
+  v.campaign_id = campaign_id;
+  v.velocity_km_s = w.velocity_km_s;
+  v.state = state;
+  v.d_c_mm = r.critical_diameter_mm;
+  v.d_no_fail_mm = r.no_fail_mm;
+  v.d_fail_mm = r.fail_mm;
+  v.runs = r.runs;
+  if (std::isfinite(w.empirical_mm)) v.empirical_d_c_mm = w.empirical_mm;
+  v.anomalies = json::array();
+  for (const Anomaly& a : r.anomalies)
+    v.anomalies.push_back({{"kind", anomaly_name(a.kind)}, {"diameter_mm", a.diameter_mm}, {"message", a.message}});
+  // A search that ended without d_c says why, once (the search may have named it already).
+  if (r.status != SearchStatus::running && r.status != SearchStatus::converged && !r.reason.empty()) {
+    const std::string kind = search_status_name(r.status);
+    const bool named = std::any_of(v.anomalies.begin(), v.anomalies.end(), [&](const json& a) { return a["kind"] == kind; });
+    if (!named) v.anomalies.push_back({{"kind", kind}, {"message", r.reason}});
+  }
+  return v;
+}
+
+}  // namespace
+
+std::int64_t create_or_find_campaign(RunStore& store, const CampaignSpec& spec) {
+  const json doc = spec.to_json();
+  const std::string hash = input_hash(doc);
+  for (const Campaign& c : store.list_campaigns())
+    if (input_hash(c.spec) == hash) return c.id;
+  return store.create_campaign(spec.name, doc);
+}
+
+StoredRun run_or_reuse(RunStore& store, const json& resolved_scene, const std::function<bool()>& cancelled,
+                       bool* reused) {
+  if (reused) *reused = false;
+  if (auto stored = store.find_run(input_hash(resolved_scene))) {
+    if (reused) *reused = true;
+    return *stored;
+  }
+  json result;
+  try {
+    const Scene scene = scene_from_json(resolved_scene, resolved_scene.value("name", "scene"));
+    RunOptions options;
+    options.cancelled = cancelled;
+    result = to_json(hvi::run(scene, options));
+  } catch (const ConfigError& e) {
+    // The same input always fails the same way: stored as a run in error, never an outcome.
+    result = {{"status", "error"}, {"error", std::string("bad scene: ") + e.what()}, {"outcome", "error"},
+              {"stop_reason", "error"}, {"wall_s", 0.0}};
+  }
+  if (result.value("stop_reason", "") == "cancelled") {
+    StoredRun r;
+    r.status = "error";
+    r.error = "cancelled";
+    r.result = result;
+    return r;
+  }
+  return store.put_run(new_run_from_json(resolved_scene, result, HVI_VERSION));
+}
+
+CampaignState run_campaign(RunStore& store, std::int64_t campaign_id, const CampaignOptions& options) {
+  const auto campaign = store.get_campaign(campaign_id);
+  if (!campaign) throw StoreError("no campaign with id " + std::to_string(campaign_id));
+  auto say = [&](const std::string& line) { if (options.progress) options.progress(line); };
+  const auto is_cancelled = [&] { return options.cancel && options.cancel->load(); };
+
+  std::vector<VelocityWork> work;
+  std::mutex mutex;  // guards `work`
+  std::condition_variable changed;
+  std::string failure;
+  try {
+    const CampaignSpec spec = campaign_from_json(campaign->spec, "", campaign->name);
+    store.set_campaign_state(campaign_id, CampaignState::running);
+    // Searches, with their stored steps replayed in order: the resume (see the header).
+    for (double v : spec.velocities_km_s) {
+      VelocityWork w;
+      w.velocity_km_s = v;
+      w.empirical_mm = empirical_critical_diameter_mm(spec.shield, v);
+      BisectionParams params;
+      params.d_lo_mm = spec.d_lo_mm;
+      params.d_hi_mm = spec.d_hi_mm;
+      params.tolerance_mm = spec.tolerance_mm;
+      params.estimate_mm = w.empirical_mm;
+      w.search.emplace(params);
+      for (const CampaignRun& step : store.runs_of(campaign_id, v)) {
+        w.search->record(step.diameter_mm, verdict_of(step.run));
+        w.wall_s += step.run.wall_s;
+        w.next_sequence = step.sequence + 1;
+      }
+      store.upsert_velocity(velocity_result(campaign_id, w, w.search->done() ? CampaignState::done : CampaignState::running));
+      if (w.next_sequence > 0)
+        say(format("campaign %lld: v = %g km/s: %d stored runs replayed", static_cast<long long>(campaign_id), v, w.next_sequence));
+      work.push_back(std::move(w));
+    }
+
+    const int jobs = std::max(1, options.jobs > 0 ? options.jobs : static_cast<int>(std::thread::hardware_concurrency()));
+    auto worker = [&] {
+      std::unique_lock lock(mutex);
+      while (failure.empty() && !is_cancelled()) {
+        // The velocity with the fewest runs that waits for one: spreads the jobs evenly.
+        VelocityWork* next = nullptr;
+        bool any_busy = false;
+        for (VelocityWork& w : work) {
+          any_busy = any_busy || w.busy;
+          if (w.busy || w.search->done()) continue;
+          if (!next || w.search->result().runs < next->search->result().runs) next = &w;
+        }
+        if (!next) {
+          if (!any_busy) return;  // every search has ended
+          changed.wait(lock);
+          continue;
+        }
+        VelocityWork& w = *next;
+        w.busy = true;
+        const double d = *w.search->next_diameter();
+        const int sequence = w.next_sequence;
+        const json scene = campaign_run_scene(spec, w.velocity_km_s, d);
+        lock.unlock();
+        bool reused = false;
+        StoredRun run;
+        std::string thrown;
+        try {
+          run = run_or_reuse(store, scene, is_cancelled, &reused);
+          if (run.id != 0) store.link_run(campaign_id, w.velocity_km_s, sequence, d, run.id);
+        } catch (const std::exception& e) {
+          thrown = e.what();
+        }
+        lock.lock();
+        w.busy = false;
+        changed.notify_all();
+        if (!thrown.empty()) { failure = thrown; return; }
+        if (run.id == 0) return;  // cancelled: nothing stored, the step is redone on resume
+        w.search->record(d, verdict_of(run));
+        w.next_sequence = sequence + 1;
+        w.wall_s += reused ? 0.0 : run.wall_s;
+        const bool finished = w.search->done();
+        try {
+          store.upsert_velocity(velocity_result(campaign_id, w, finished ? CampaignState::done : CampaignState::running));
+        } catch (const std::exception& e) {
+          failure = e.what();
+          return;
+        }
+        int done_all = 0, planned_all = 0;
+        for (const VelocityWork& x : work) {
+          done_all += x.search->result().runs;
+          planned_all += runs_planned(x);
+        }
+        const BisectionResult r = w.search->result();
+        std::string line = format("campaign %lld: v = %g km/s: run %d/~%d d = %.4f mm -> %s%s (%.1f s%s); all velocities %d/~%d runs",
+                                  static_cast<long long>(campaign_id), w.velocity_km_s, r.runs, runs_planned(w), d,
+                                  run.outcome.empty() ? run.status.c_str() : run.outcome.c_str(),
+                                  run.status == "ok" ? "" : (": " + run.error).c_str(), run.wall_s,
+                                  reused ? ", stored run reused" : "", done_all, planned_all);
+        if (finished)
+          line += r.critical_diameter_mm ? format("; d_c = %.4f mm in [%.4f, %.4f]", *r.critical_diameter_mm, *r.no_fail_mm, *r.fail_mm)
+                                         : "; no d_c: " + r.reason;
+        say(line);
+      }
+    };
+    std::vector<std::thread> threads;
+    for (int i = 0; i < std::min<int>(jobs, static_cast<int>(work.size())); ++i) threads.emplace_back(worker);
+    for (std::thread& t : threads) t.join();
+  } catch (const std::exception& e) {
+    failure = e.what();
+  }
+
+  try {
+    if (!failure.empty()) {
+      store.set_campaign_state(campaign_id, CampaignState::error, failure);
+      return CampaignState::error;
+    }
+    if (is_cancelled()) {
+      for (const VelocityWork& w : work)
+        if (!w.search->done()) store.upsert_velocity(velocity_result(campaign_id, w, CampaignState::cancelled));
+      store.set_campaign_state(campaign_id, CampaignState::cancelled);
+      return CampaignState::cancelled;
+    }
+    store.set_campaign_state(campaign_id, CampaignState::done);
+  } catch (const std::exception& e) {
+    say(std::string("campaign: cannot record the final state: ") + e.what());
+    return CampaignState::error;
+  }
+  return CampaignState::done;
+}
+
+json ble_document(RunStore& store, std::int64_t campaign_id) {
+  const auto campaign = store.get_campaign(campaign_id);
+  if (!campaign) throw StoreError("no campaign with id " + std::to_string(campaign_id));
+  json doc = {{"campaign_id", campaign->id}, {"name", campaign->name}, {"state", to_string(campaign->state)},
+              {"created_at", campaign->created_at}, {"updated_at", campaign->updated_at}};
+  if (!campaign->error.empty()) doc["error"] = campaign->error;
+  const json& spec = campaign->spec;
+  doc["shield"] = spec.value("shield", json::object()).value("name", "");
+  doc["tolerance_mm"] = spec.value("tolerance_mm", json());
+  doc["diameter_bracket_mm"] = spec.value("diameter_bracket_mm", json());
+  doc["empirical_curve"] = spec.value("shield", json::object()).contains("rear_wall")
+                               ? "Christiansen Whipple (NASA/TM-2009-214785 eqs 4-23..4-26)"
+                               : "Christiansen single wall, k = 2.2 (NASA/TM-2009-214785 eqs 4-1..4-6)";
+  auto opt = [](const std::optional<double>& x) { return x ? json(*x) : json(); };
+  json velocities = json::array();
+  double total_wall = 0;
+  int total_runs = 0;
+  for (const VelocityResult& v : store.velocities_of(campaign_id)) {
+    json row = {{"velocity_km_s", v.velocity_km_s}, {"state", to_string(v.state)}, {"d_c_mm", opt(v.d_c_mm)},
+                {"d_no_fail_mm", opt(v.d_no_fail_mm)}, {"d_fail_mm", opt(v.d_fail_mm)}, {"runs", v.runs},
+                {"empirical_d_c_mm", opt(v.empirical_d_c_mm)}, {"anomalies", v.anomalies}};
+    row["d_c_vs_empirical_pct"] =
+        v.d_c_mm && v.empirical_d_c_mm ? json(100.0 * (*v.d_c_mm - *v.empirical_d_c_mm) / *v.empirical_d_c_mm) : json();
+    std::string note;
+    if (spec.contains("shield")) {
+      empirical_critical_diameter_mm(spec["shield"], v.velocity_km_s, &note);
+      if (!note.empty()) row["empirical_note"] = note;
+    }
+    // Each answer with its cost and its error: the runs behind the bracket.
+    json runs = json::array();
+    double wall = 0, worst_energy_error = 0;
+    for (const CampaignRun& step : store.runs_of(campaign_id, v.velocity_km_s)) {
+      const double energy_error = step.run.result.value("energy_error", 0.0);
+      runs.push_back({{"sequence", step.sequence}, {"diameter_mm", step.diameter_mm}, {"run_id", step.run.id},
+                      {"status", step.run.status}, {"outcome", step.run.outcome.empty() ? json() : json(step.run.outcome)},
+                      {"stop_reason", step.run.result.value("stop_reason", "")}, {"energy_error", energy_error},
+                      {"wall_s", step.run.wall_s}});
+      wall += step.run.wall_s;
+      if (step.run.status == "ok") worst_energy_error = std::max(worst_energy_error, energy_error);
+      if (!step.run.error.empty()) runs.back()["error"] = step.run.error;
+    }
+    row["wall_s"] = wall;
+    row["max_energy_error"] = worst_energy_error;
+    row["evaluations"] = runs;
+    total_wall += wall;
+    total_runs += v.runs;
+    velocities.push_back(row);
+  }
+  doc["velocities"] = velocities;
+  // The empirical curve drawn beside the simulated brackets (every 0.25 km/s over 1..14 km/s).
+  json curve = json::array();
+  if (spec.contains("shield"))
+    for (double v = 1.0; v <= 14.0 + 1e-9; v += 0.25) {
+      const double d = empirical_critical_diameter_mm(spec["shield"], v);
+      if (std::isfinite(d)) curve.push_back({v, d});
+    }
+  doc["empirical_curve_points"] = curve;
+  doc["runs"] = total_runs;
+  doc["run_wall_s"] = total_wall;
+  return doc;
+}
+
+}  // namespace hvi

@@ -1,0 +1,182 @@
+#include "campaign_spec.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "ballistic_limit_equations.hpp"
+#include "json_reader.hpp"
+#include "scene_io.hpp"
+
+namespace hvi {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+// Velocities SPEC §3 covers and a margin for stability studies; diameters SPEC §3's range, wide.
+const Range velocity_range = gt_le(0.0, 30.0);
+const Range diameter_range = gt_le(0.0, 100.0);
+
+std::vector<double> default_velocities() {
+  std::vector<double> v;
+  for (int i = 1; i <= 14; ++i) v.push_back(i);
+  return v;
+}
+
+// Diameters go into the scene on the bisection's 1e-4 mm grid; writing them rounded keeps the
+// resolved input (and so its hash) identical for the same request.
+double on_grid(double x, double grid) { return std::round(x / grid) * grid; }
+
+// A relative shield path is looked up from the working directory, then beside the campaign file.
+fs::path shield_path(const std::string& text, const std::string& base_dir) {
+  fs::path path = text;
+  if (path.is_relative() && !base_dir.empty() && !fs::exists(path)) path = fs::path(base_dir) / path;
+  if (!fs::exists(path)) throw ConfigError("shield", "scene file not found: " + text);
+  return path;
+}
+
+}  // namespace
+
+json CampaignSpec::to_json() const {
+  return json{{"name", name},
+              {"shield", shield},
+              {"velocities_km_s", velocities_km_s},
+              {"diameter_bracket_mm", {d_lo_mm, d_hi_mm}},
+              {"tolerance_mm", tolerance_mm},
+              {"min_elements_per_diameter", min_elements_per_diameter},
+              {"transit_speed_fraction", transit_speed_fraction}};
+}
+
+CampaignSpec campaign_from_json(const json& doc, const std::string& base_dir, const std::string& default_name) {
+  if (!doc.is_object()) throw ConfigError("campaign", "must be a JSON object (got " + brief(doc) + ")");
+  ObjectReader r(doc, "");
+  CampaignSpec spec;
+  spec.name = r.string("name", default_name);
+  if (!is_plain_name(spec.name))
+    throw ConfigError("name", "must be 1-100 letters, digits, '.', '_' or '-' (got " + brief(doc.value("name", json())) + ")");
+  r.string("description", "");
+
+  const json& shield = r.require("shield");
+  if (shield.is_string()) {
+    spec.shield = load_json_file(shield_path(shield.get<std::string>(), base_dir).string());
+    if (!spec.shield.contains("name")) spec.shield["name"] = fs::path(shield.get<std::string>()).stem().string();
+  } else if (shield.is_object()) {
+    spec.shield = shield;
+    if (!spec.shield.contains("name")) spec.shield["name"] = spec.name;
+  } else {
+    throw ConfigError("shield", "must be a scene file path or a scene object (got " + brief(shield) + ")");
+  }
+
+  spec.velocities_km_s = r.numbers("velocities_km_s", default_velocities(), 0, velocity_range);
+  if (spec.velocities_km_s.empty()) throw ConfigError("velocities_km_s", "must list at least one velocity");
+  if (spec.velocities_km_s.size() > 100) throw ConfigError("velocities_km_s", "at most 100 velocities");
+  {
+    std::vector<double> sorted = spec.velocities_km_s;
+    std::sort(sorted.begin(), sorted.end());
+    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+      throw ConfigError("velocities_km_s", "lists a velocity twice");
+  }
+  const std::vector<double> bracket = r.numbers("diameter_bracket_mm", {0.5, 10.0}, 2, diameter_range);
+  spec.d_lo_mm = bracket[0];
+  spec.d_hi_mm = bracket[1];
+  if (!(spec.d_hi_mm > spec.d_lo_mm))
+    throw ConfigError("diameter_bracket_mm", "must be [low, high] with high > low");
+  spec.tolerance_mm = r.number("tolerance_mm", 0.1, gt_le(0.0, 100.0));
+  if (!(spec.tolerance_mm >= 1e-3 && spec.tolerance_mm < spec.d_hi_mm - spec.d_lo_mm))
+    throw ConfigError("tolerance_mm", "must be >= 0.001 and below the bracket's width");
+  spec.min_elements_per_diameter = r.number("min_elements_per_diameter", 8.0, ge_le(0.0, 100.0));
+  spec.transit_speed_fraction = r.number("transit_speed_fraction", 0.5, gt_le(0.0, 1.0));
+  r.finish();
+
+  // The shield must be a valid shield scene on its own: refuse it now, naming its field, rather
+  // than as the first run's error. Its classification must be on, or no run has an outcome.
+  try {
+    const Scene scene = scene_from_json(campaign_run_scene(spec, spec.velocities_km_s.front(), spec.d_lo_mm),
+                                        spec.shield.value("name", spec.name));
+    if (!scene.classify.enabled) throw ConfigError("classify.enabled", "must be true for a campaign shield");
+  } catch (const ConfigError& e) {
+    throw ConfigError(e.field.empty() ? "shield" : "shield." + e.field, e.reason);
+  }
+  return spec;
+}
+
+CampaignSpec load_campaign(const std::string& path, const std::vector<std::string>& overrides) {
+  json doc = load_json_file(path);
+  const std::string base_dir = fs::path(path).parent_path().string();
+  // "shield.x=..." edits the shield scene, so a shield given by path is read in first.
+  std::vector<std::string> shield_overrides;
+  for (const std::string& assignment : overrides) {
+    if (assignment.rfind("shield.", 0) == 0) shield_overrides.push_back(assignment);
+    else apply_override(doc, assignment);
+  }
+  if (!shield_overrides.empty() && doc.is_object() && doc.contains("shield") && doc["shield"].is_string()) {
+    const std::string text = doc["shield"].get<std::string>();
+    doc["shield"] = load_json_file(shield_path(text, base_dir).string());
+    if (!doc["shield"].contains("name")) doc["shield"]["name"] = fs::path(text).stem().string();
+  }
+  for (const std::string& assignment : shield_overrides) apply_override(doc, assignment);
+  return campaign_from_json(doc, base_dir, fs::path(path).stem().string());
+}
+
+json campaign_run_scene(const CampaignSpec& spec, double velocity_km_s, double diameter_mm) {
+  json scene = spec.shield;
+  scene["projectile"]["diameter_mm"] = on_grid(diameter_mm, 1e-4);
+  scene["projectile"]["velocity_km_s"] = velocity_km_s;
+  // Mesh rule: the projectile's diameter spans at least min_elements_per_diameter elements.
+  const double base = scene.contains("mesh") && scene["mesh"].contains("size_mm") && scene["mesh"]["size_mm"].is_number()
+                          ? scene["mesh"]["size_mm"].get<double>() : 0.25;
+  double size = base;
+  if (spec.min_elements_per_diameter > 0) size = std::min(base, diameter_mm / spec.min_elements_per_diameter);
+  scene["mesh"]["size_mm"] = on_grid(size, 1e-4);
+  // End-time rule: a Whipple's debris needs standoff / (f V) to reach the rear wall; the shield's
+  // end_us is counted from then. The early stop (classify) ends most runs long before.
+  if (scene.contains("rear_wall") && scene["rear_wall"].contains("standoff_mm") && scene["rear_wall"]["standoff_mm"].is_number()) {
+    const double transit_us = scene["rear_wall"]["standoff_mm"].get<double>() / (spec.transit_speed_fraction * velocity_km_s);
+    const double after_us = scene.contains("time") && scene["time"].contains("end_us") && scene["time"]["end_us"].is_number()
+                                ? scene["time"]["end_us"].get<double>() : 60.0;
+    scene["time"]["end_us"] = on_grid(transit_us + after_us, 1e-3);
+  }
+  // Campaign runs keep no field output: the store holds their results (pictures on request only).
+  scene["output"]["hdf5"] = false;
+  scene["output"]["pictures"] = false;
+  if (scene.contains("time")) scene["time"].erase("snapshots_us");
+  return scene;
+}
+
+double empirical_critical_diameter_mm(const json& shield, double velocity_km_s, std::string* note) {
+  auto say = [&](const std::string& s) { if (note) *note = s; };
+  say("");
+  auto material_of = [](const json& part) { return part.value("material", json()).is_string() ? part["material"].get<std::string>() : ""; };
+  const json projectile = shield.value("projectile", json::object());
+  const bool whipple = shield.contains("rear_wall") && shield.contains("bumper");
+  const json wall = whipple ? shield["rear_wall"] : shield.value("target", json::object());
+  // The equations are fitted to aluminium; this project's constants are AA6061-T6's (ble.md).
+  for (const json* part : {&projectile, &wall}) {
+    if (material_of(*part) != "aa6061-t6") {
+      say("empirical curve only for AA6061-T6 shields and projectiles");
+      return std::nan("");
+    }
+  }
+  if (whipple && material_of(shield["bumper"]) != "aa6061-t6") {
+    say("empirical curve only for AA6061-T6 shields and projectiles");
+    return std::nan("");
+  }
+  const ble::Impact impact = ble::aluminium_sphere(velocity_km_s);
+  ble::CriticalDiameter dc;
+  if (whipple) {
+    ble::WhippleShield s = ble::project_whipple();
+    s.bumper_thickness_cm = shield["bumper"].value("thickness_mm", 0.0) / ble::mm_per_cm;
+    s.wall_thickness_cm = wall.value("thickness_mm", 0.0) / ble::mm_per_cm;
+    s.standoff_cm = wall.value("standoff_mm", 0.0) / ble::mm_per_cm;
+    dc = ble::whipple_critical_diameter(s, impact);
+  } else {
+    ble::SingleWall s = ble::project_monolithic();
+    s.thickness_cm = wall.value("thickness_mm", 0.0) / ble::mm_per_cm;
+    dc = ble::single_wall_critical_diameter(s, impact);
+  }
+  say(dc.note);
+  return dc.valid ? dc.diameter_mm() : std::nan("");
+}
+
+}  // namespace hvi

@@ -1,0 +1,288 @@
+// Campaigns (SPEC §6, issue 4): the document's validation, the rules that turn a shield and a
+// (velocity, diameter) into a run, the empirical curve beside it, and real campaigns end to end
+// through the `hvi` binary: a small two-velocity campaign, its reuse, and its resume after kill -9.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <thread>
+
+#include "campaign_runner.hpp"
+#include "campaign_spec.hpp"
+#include "input_hash.hpp"
+#include "json_reader.hpp"
+
+using namespace hvi;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+extern char** environ;
+
+namespace {
+
+const std::string source_dir = HVI_SOURCE_DIR;
+const std::string monolithic_campaign = source_dir + "/configs/campaigns/monolithic.json";
+const std::string whipple_campaign = source_dir + "/configs/campaigns/whipple.json";
+
+// The small real campaign of the tests: the monolithic shield at two velocities with a coarse
+// tolerance, the projectile four elements across (each run takes about a second).
+const std::vector<std::string> small_campaign = {"velocities_km_s=[3,7]", "tolerance_mm=0.4",
+                                                 "diameter_bracket_mm=[0.5,4]", "min_elements_per_diameter=4"};
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("hvi_test_campaign_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string config_error_field(const std::vector<std::string>& overrides) {
+  try {
+    load_campaign(monolithic_campaign, overrides);
+  } catch (const ConfigError& e) {
+    return e.field;
+  }
+  return "(accepted)";
+}
+
+pid_t spawn_hvi(const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<std::string> argv_s = {HVI_BINARY};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, (log.string() + ".err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, HVI_BINARY, &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return rc == 0 ? pid : -1;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+int run_hvi(const std::vector<std::string>& args, const fs::path& log) { return wait_exit(spawn_hvi(args, log)); }
+
+std::vector<std::string> campaign_args(const fs::path& db) {
+  std::vector<std::string> args = {"campaign", monolithic_campaign, "--db", db.string(), "--jobs", "2",
+                                   "--out", (db.parent_path() / "out").string()};
+  for (const std::string& s : small_campaign) { args.push_back("--set"); args.push_back(s); }
+  return args;
+}
+
+json ble_json(const fs::path& db, const fs::path& log) {
+  EXPECT_EQ(run_hvi({"ble", "--db", db.string(), "--json"}, log), 0);
+  return json::parse(std::ifstream(log));
+}
+
+// Every link of every velocity, in order, and the number of distinct stored runs.
+struct StoreCensus {
+  std::map<double, std::vector<CampaignRun>> steps;
+  int runs = 0;
+};
+StoreCensus census(const fs::path& db, std::int64_t campaign) {
+  RunStore store(db.string());
+  StoreCensus c;
+  std::set<std::int64_t> ids;
+  for (const VelocityResult& v : store.velocities_of(campaign)) {
+    c.steps[v.velocity_km_s] = store.runs_of(campaign, v.velocity_km_s);
+    for (const CampaignRun& r : c.steps[v.velocity_km_s]) ids.insert(r.run.id);
+  }
+  c.runs = static_cast<int>(ids.size());
+  return c;
+}
+
+}  // namespace
+
+TEST(CampaignSpec, DefaultsAreTheIssuesAndTheShieldIsInlined) {
+  const CampaignSpec spec = load_campaign(whipple_campaign);
+  EXPECT_EQ(spec.name, "whipple");
+  ASSERT_EQ(spec.velocities_km_s.size(), 14u);
+  EXPECT_EQ(spec.velocities_km_s.front(), 1.0);
+  EXPECT_EQ(spec.velocities_km_s.back(), 14.0);
+  EXPECT_EQ(spec.d_lo_mm, 0.5);
+  EXPECT_EQ(spec.d_hi_mm, 10.0);
+  EXPECT_EQ(spec.tolerance_mm, 0.1);
+  EXPECT_EQ(spec.shield["rear_wall"]["thickness_mm"], 3.2);
+  EXPECT_EQ(spec.shield["rear_wall"]["standoff_mm"], 100);
+  EXPECT_EQ(spec.shield["bumper"]["thickness_mm"], 1.2);
+}
+
+TEST(CampaignSpec, BadInputNamesTheField) {
+  EXPECT_EQ(config_error_field({"tolerence_mm=0.1"}), "tolerence_mm");
+  EXPECT_EQ(config_error_field({"velocities_km_s=[3,-1]"}), "velocities_km_s[1]");
+  EXPECT_EQ(config_error_field({"velocities_km_s=[]"}), "velocities_km_s");
+  EXPECT_EQ(config_error_field({"velocities_km_s=[3,3]"}), "velocities_km_s");
+  EXPECT_EQ(config_error_field({"diameter_bracket_mm=[4,2]"}), "diameter_bracket_mm");
+  EXPECT_EQ(config_error_field({"diameter_bracket_mm=[1,2,3]"}), "diameter_bracket_mm");
+  EXPECT_EQ(config_error_field({"tolerance_mm=50"}), "tolerance_mm");
+  EXPECT_EQ(config_error_field({"shield=no_such_scene.json"}), "shield");
+  EXPECT_EQ(config_error_field({"shield.target.thickness_mm=-4"}), "shield.target.thickness_mm");
+  EXPECT_EQ(config_error_field({"shield.classify.enabled=false"}), "shield.classify.enabled");
+  EXPECT_EQ(config_error_field({}), "(accepted)");
+}
+
+TEST(CampaignSpec, RunSceneAppliesTheMeshAndEndTimeRules) {
+  const CampaignSpec whipple = load_campaign(whipple_campaign);
+  // Large projectile: the shield's own mesh size; small one: 8 elements across its diameter.
+  EXPECT_DOUBLE_EQ(campaign_run_scene(whipple, 7, 4.0)["mesh"]["size_mm"].get<double>(), 0.25);
+  EXPECT_NEAR(campaign_run_scene(whipple, 7, 1.0)["mesh"]["size_mm"].get<double>(), 0.125, 1e-12);
+  // End time: standoff / (0.5 V) to cross, plus the shield's end_us after it.
+  const double after = whipple.shield["time"]["end_us"].get<double>();
+  EXPECT_NEAR(campaign_run_scene(whipple, 2, 4.0)["time"]["end_us"].get<double>(), 100.0 / 1.0 + after, 1e-3);
+  EXPECT_NEAR(campaign_run_scene(whipple, 10, 4.0)["time"]["end_us"].get<double>(), 100.0 / 5.0 + after, 1e-3);
+  // The request is deterministic: diameters on the 1e-4 mm grid hash the same.
+  EXPECT_EQ(input_hash(campaign_run_scene(whipple, 7, 4.00001)), input_hash(campaign_run_scene(whipple, 7, 4.0)));
+  EXPECT_NE(input_hash(campaign_run_scene(whipple, 7, 4.001)), input_hash(campaign_run_scene(whipple, 7, 4.0)));
+  const json scene = campaign_run_scene(whipple, 7, 4.0);
+  EXPECT_EQ(scene["projectile"]["diameter_mm"], 4.0);
+  EXPECT_EQ(scene["projectile"]["velocity_km_s"], 7.0);
+}
+
+// The Christiansen values of reference/ble.md's table of this project's shields (cm there).
+TEST(CampaignSpec, EmpiricalCurveIsTheHandbooksForEachShield) {
+  const CampaignSpec whipple = load_campaign(whipple_campaign);
+  const CampaignSpec mono = load_campaign(monolithic_campaign);
+  const std::map<double, double> whipple_cm = {{1, 0.4657}, {3, 0.2327}, {7, 0.5759}, {14, 0.3628}};
+  const std::map<double, double> mono_cm = {{1, 0.3706}, {3, 0.1852}, {7, 0.1084}, {14, 0.0700}};
+  for (const auto& [v, d] : whipple_cm) EXPECT_NEAR(empirical_critical_diameter_mm(whipple.shield, v), 10 * d, 10 * d * 1e-3) << v;
+  for (const auto& [v, d] : mono_cm) EXPECT_NEAR(empirical_critical_diameter_mm(mono.shield, v), 10 * d, 10 * d * 1e-3) << v;
+  std::string note;
+  empirical_critical_diameter_mm(mono.shield, 14, &note);
+  EXPECT_NE(note.find("extrapol"), std::string::npos) << note;
+}
+
+// A small real campaign end to end, then the same command again: every run is reused.
+TEST(CampaignEndToEnd, SmallCampaignBracketsEachVelocityAndIsReusedWhole) {
+  const fs::path dir = scratch("e2e");
+  const fs::path db = dir / "hvi.db";
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(run_hvi(campaign_args(db), dir / "campaign.log"), 0);
+  const double first_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const json doc = ble_json(db, dir / "ble.json");
+  ASSERT_EQ(doc["state"], "done");
+  ASSERT_EQ(doc["velocities"].size(), 2u);
+  for (const json& v : doc["velocities"]) {
+    SCOPED_TRACE(v.dump());
+    EXPECT_EQ(v["state"], "done");
+    ASSERT_TRUE(v["d_c_mm"].is_number());
+    const double lo = v["d_no_fail_mm"], hi = v["d_fail_mm"];
+    EXPECT_LT(lo, hi);
+    EXPECT_LT(hi - lo, 0.4);
+    EXPECT_NEAR(v["d_c_mm"].get<double>(), 0.5 * (lo + hi), 1e-9);
+    EXPECT_TRUE(v["empirical_d_c_mm"].is_number());
+    // The bracket is what the runs say: every hold at or below it, every failure at or above.
+    int counted = 0;
+    for (const json& e : v["evaluations"]) {
+      if (e["status"] != "ok") continue;
+      ++counted;
+      if (e["outcome"] == "no_failure") EXPECT_LE(e["diameter_mm"].get<double>(), lo + 1e-9);
+      else EXPECT_GE(e["diameter_mm"].get<double>(), hi - 1e-9);
+    }
+    EXPECT_GE(counted, 2);
+    EXPECT_EQ(v["runs"].get<int>(), static_cast<int>(v["evaluations"].size()));
+  }
+  EXPECT_TRUE(fs::exists(dir / "out" / "ble.svg"));
+
+  // Again: the same campaign (same id), nothing simulated.
+  const StoreCensus before = census(db, doc["campaign_id"].get<int>());
+  ASSERT_EQ(run_hvi(campaign_args(db), dir / "campaign2.log"), 0);
+  const json again = ble_json(db, dir / "ble2.json");
+  EXPECT_EQ(again["campaign_id"], doc["campaign_id"]);
+  EXPECT_EQ(again["velocities"], doc["velocities"]);
+  std::ifstream err(dir / "campaign2.log.err");
+  const std::string progress((std::istreambuf_iterator<char>(err)), {});
+  EXPECT_EQ(progress.find("->"), std::string::npos) << "a stored step was run again:\n" << progress;
+  EXPECT_EQ(census(db, doc["campaign_id"].get<int>()).runs, before.runs);
+  RecordProperty("first_campaign_s", std::to_string(first_s));
+}
+
+// kill -9 in the middle of a campaign; the same command resumes it. Compared with an uninterrupted
+// campaign in another store: the same steps in the same order, every run stored once, the same
+// curve.
+TEST(CampaignEndToEnd, ResumesAfterKillWithNoLostOrDuplicatedRuns) {
+  const fs::path ref_dir = scratch("reference"), dir = scratch("killed");
+  const fs::path ref_db = ref_dir / "hvi.db", db = dir / "hvi.db";
+  ASSERT_EQ(run_hvi(campaign_args(ref_db), ref_dir / "campaign.log"), 0);
+  const json reference = ble_json(ref_db, ref_dir / "ble.json");
+
+  const pid_t pid = spawn_hvi(campaign_args(db), dir / "campaign.log");
+  ASSERT_GT(pid, 0);
+  // Kill once at least two steps are linked (and the campaign is not finished).
+  bool killed = false;
+  for (int i = 0; i < 600 && !killed; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!fs::exists(db)) continue;
+    try {
+      RunStore store(db.string(), std::chrono::milliseconds(200));
+      int linked = 0;
+      for (const VelocityResult& v : store.velocities_of(1)) linked += static_cast<int>(store.runs_of(1, v.velocity_km_s).size());
+      if (linked >= 2) { kill(pid, SIGKILL); killed = true; }
+    } catch (const std::exception&) {
+    }
+  }
+  const int status = wait_exit(pid);
+  ASSERT_TRUE(killed) << "the campaign ended (status " << status << ") before two steps were stored";
+  {
+    RunStore store(db.string());
+    ASSERT_EQ(to_string(store.get_campaign(1)->state), "running");  // interrupted, not finished
+  }
+  ASSERT_EQ(run_hvi(campaign_args(db), dir / "resume.log"), 0);
+  const json resumed = ble_json(db, dir / "ble.json");
+  EXPECT_EQ(resumed["campaign_id"], 1);
+  ASSERT_EQ(resumed["velocities"].size(), reference["velocities"].size());
+  for (std::size_t i = 0; i < resumed["velocities"].size(); ++i) {
+    const json& a = resumed["velocities"][i];
+    const json& b = reference["velocities"][i];
+    EXPECT_EQ(a["d_c_mm"], b["d_c_mm"]);
+    EXPECT_EQ(a["d_no_fail_mm"], b["d_no_fail_mm"]);
+    EXPECT_EQ(a["d_fail_mm"], b["d_fail_mm"]);
+    EXPECT_EQ(a["runs"], b["runs"]);
+  }
+  const StoreCensus got = census(db, 1), want = census(ref_db, 1);
+  EXPECT_EQ(got.runs, want.runs);
+  for (const auto& [v, steps] : want.steps) {
+    const auto& mine = got.steps.at(v);
+    ASSERT_EQ(mine.size(), steps.size()) << v;
+    for (std::size_t k = 0; k < steps.size(); ++k) {
+      EXPECT_EQ(mine[k].sequence, static_cast<int>(k));
+      EXPECT_EQ(mine[k].diameter_mm, steps[k].diameter_mm);
+      EXPECT_EQ(mine[k].run.input_hash, steps[k].run.input_hash);
+    }
+  }
+  // Nothing stored twice: every stored run is linked once per step, and each hash is one row.
+  RunStore store(db.string());
+  std::set<std::string> hashes;
+  for (const auto& [v, steps] : got.steps)
+    for (const CampaignRun& r : steps) hashes.insert(r.run.input_hash);
+  EXPECT_EQ(static_cast<int>(hashes.size()), got.runs);
+}
+
+TEST(CampaignCli, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
+  const fs::path dir = scratch("cli");
+  const fs::path db = dir / "hvi.db";
+  EXPECT_EQ(run_hvi({"campaign", monolithic_campaign, "--db", db.string(), "--set", "tolerance_mm=-1"}, dir / "a.log"), 2);
+  std::ifstream err(dir / "a.log.err");
+  const std::string text((std::istreambuf_iterator<char>(err)), {});
+  EXPECT_NE(text.find("tolerance_mm"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(db));
+  EXPECT_EQ(run_hvi({"campaign", monolithic_campaign, "--jobs", "0"}, dir / "b.log"), 2);
+  EXPECT_EQ(run_hvi({"ble", "--db", (dir / "none.db").string()}, dir / "c.log"), 2);
+  EXPECT_FALSE(fs::exists(dir / "none.db"));
+}

@@ -1,0 +1,170 @@
+// Outcome classification (SPEC §5) on constructed states: a monolithic plate at rest, with its
+// elements converted and its particles placed by hand, judged by the same OutcomeMonitor the runs
+// use. Each case states the physical situation and the verdict SPEC §5 gives it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "scene_io.hpp"
+#include "simulation.hpp"
+
+using namespace hvi;
+
+namespace {
+
+constexpr double mm = 1e-3;
+
+// The project's monolithic shield, coarse, with a projectile too slow to matter: the state is
+// what the test makes it.
+Scene resting_plate() {
+  Scene scene = load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/monolithic.json",
+                           {"mesh.size_mm=0.5", "projectile.velocity_km_s=0.001", "projectile.gap_mm=5",
+                            "output.pictures=false", "output.hdf5=false"});
+  return scene;
+}
+
+int part_of(const Scene& scene, const std::string& name) {
+  for (std::size_t i = 0; i < scene.parts.size(); ++i)
+    if (scene.parts[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+struct Centroid { double r, z; };
+Centroid centroid(const Simulation& sim, int e) {
+  Centroid c{0, 0};
+  for (int n : sim.elements().nodes[e]) { c.r += 0.25 * sim.nodes().r[n]; c.z += 0.25 * sim.nodes().z[n]; }
+  return c;
+}
+
+// Live elements of `part` whose centroid satisfies `keep`.
+template <class Keep>
+std::vector<int> elements_where(const Simulation& sim, int part, Keep keep) {
+  std::vector<int> out;
+  for (int e = 0; e < sim.elements().size(); ++e)
+    if (sim.elements().part[e] == part && sim.elements().alive[e] && keep(centroid(sim, e))) out.push_back(e);
+  return out;
+}
+
+struct Judged { std::string outcome; std::optional<OutcomeEvidence> evidence; };
+Judged judge(const Simulation& sim) {
+  OutcomeMonitor monitor(sim);
+  monitor.check(sim);
+  return {monitor.outcome(), monitor.evidence()};
+}
+
+class Classification : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    sim_ = std::make_unique<Simulation>(scene_, RunOptions{});
+    sim_->begin();
+    target_ = part_of(scene_, "target");
+    projectile_ = part_of(scene_, "projectile");
+    ASSERT_GE(target_, 0);
+    ASSERT_GE(projectile_, 0);
+    rear_ = scene_.parts[target_].front_z - scene_.parts[target_].thickness;
+    h_ = scene_.mesh.size;
+  }
+  Scene scene_ = resting_plate();
+  std::unique_ptr<Simulation> sim_;
+  int target_ = -1, projectile_ = -1;
+  double rear_ = 0, h_ = 0;
+};
+
+}  // namespace
+
+TEST_F(Classification, IntactPlateHolds) {
+  const Judged j = judge(*sim_);
+  EXPECT_EQ(j.outcome, "no_failure");
+  EXPECT_FALSE(j.evidence.has_value());
+}
+
+// A through-thickness hole on the axis is perforation even before anything has passed it.
+TEST_F(Classification, HoleThroughTheThicknessIsPerforation) {
+  sim_->convert_elements(elements_where(*sim_, target_, [](Centroid c) { return c.r < 1.0 * mm; }));
+  const Judged j = judge(*sim_);
+  EXPECT_EQ(j.outcome, "perforation");
+  ASSERT_TRUE(j.evidence.has_value());
+  EXPECT_EQ(j.evidence->criterion, "hole through the wall's thickness");
+  // The hole's edge is the first element column beyond r = 1 mm: 1 to 1 + h.
+  EXPECT_GE(j.evidence->hole_diameter_mm, 2.0 - 1e-9);
+  EXPECT_LE(j.evidence->hole_diameter_mm, 2.0 * (1.0 + h_ / mm) + 1e-9);
+}
+
+// A crater that stops one element short of the rear face is no hole.
+TEST_F(Classification, DeepCraterIsNotPerforation) {
+  sim_->convert_elements(elements_where(*sim_, target_, [&](Centroid c) { return c.r < 1.0 * mm && c.z > rear_ + h_; }));
+  EXPECT_EQ(judge(*sim_).outcome, "no_failure");
+}
+
+// Projectile material beyond the rear face inside the hole: it passed through.
+TEST_F(Classification, MaterialBehindAHoleIsPerforationWithItsMass) {
+  sim_->convert_elements(elements_where(*sim_, target_, [](Centroid c) { return c.r < 1.0 * mm; }));
+  const std::vector<int> piece = elements_where(*sim_, projectile_, [](Centroid) { return true; });
+  ASSERT_FALSE(piece.empty());
+  const int before = sim_->particles().size();
+  sim_->convert_elements({piece.front()});
+  ParticleStore& p = sim_->particles_for_test();
+  ASSERT_EQ(p.size(), before + 1);
+  p.r.back() = 0.2 * mm;
+  p.z.back() = rear_ - 2.0 * mm;
+  p.vz.back() = -3000.0;
+  const Judged j = judge(*sim_);
+  EXPECT_EQ(j.outcome, "perforation");
+  ASSERT_TRUE(j.evidence.has_value());
+  EXPECT_EQ(j.evidence->criterion, "material passed the wall's rear face through a hole");
+  EXPECT_EQ(j.evidence->material, "projectile");
+  EXPECT_EQ(j.evidence->count, 1);
+  EXPECT_NEAR(j.evidence->mass_g, 2.0 * M_PI * p.mass.back() * 1e3, 1e-12);
+  EXPECT_NEAR(j.evidence->z_mm, (rear_ - 2.0 * mm) / mm, 1e-9);
+}
+
+// A rear-face fragment that has separated by more than an element and keeps moving away is spall.
+TEST_F(Classification, DetachedRearFragmentMovingAwayIsSpall) {
+  const std::vector<int> scab =
+      elements_where(*sim_, target_, [&](Centroid c) { return c.r > 2.0 * mm && c.r < 3.0 * mm && c.z < rear_ + h_; });
+  ASSERT_FALSE(scab.empty());
+  const int before = sim_->particles().size();
+  sim_->convert_elements(scab);
+  ParticleStore& p = sim_->particles_for_test();
+  for (int i = before; i < p.size(); ++i) {
+    p.z[i] = rear_ - 2.0 * h_;
+    p.vz[i] = -200.0;
+  }
+  const Judged j = judge(*sim_);
+  EXPECT_EQ(j.outcome, "spall");
+  ASSERT_TRUE(j.evidence.has_value());
+  EXPECT_EQ(j.evidence->material, "target");
+  EXPECT_EQ(j.evidence->count, static_cast<int>(scab.size()));
+  double mass_g = 0;
+  for (int i = before; i < p.size(); ++i) mass_g += 2.0 * M_PI * p.mass[i] * 1e3;
+  EXPECT_NEAR(j.evidence->mass_g, mass_g, 1e-12 * mass_g);
+}
+
+// The same elements just converted (particles at their centroids, half an element from the face)
+// have not detached, however they move; nor has a fragment out beyond the face that moves back.
+TEST_F(Classification, JustConvertedOrReturningFragmentIsNotSpall) {
+  const std::vector<int> scab =
+      elements_where(*sim_, target_, [&](Centroid c) { return c.r > 2.0 * mm && c.r < 3.0 * mm && c.z < rear_ + h_; });
+  const int before = sim_->particles().size();
+  sim_->convert_elements(scab);
+  ParticleStore& p = sim_->particles_for_test();
+  for (int i = before; i < p.size(); ++i) p.vz[i] = -200.0;
+  EXPECT_EQ(judge(*sim_).outcome, "no_failure");
+  for (int i = before; i < p.size(); ++i) {
+    p.z[i] = rear_ - 2.0 * h_;
+    p.vz[i] = +50.0;
+  }
+  EXPECT_EQ(judge(*sim_).outcome, "no_failure");
+}
+
+// Projectile material beyond the rear face without a hole cannot have come through: not a failure
+// of the wall (and not spall: spall is the wall's own material).
+TEST_F(Classification, ForeignMaterialBehindAnIntactWallIsNotAFailure) {
+  const std::vector<int> piece = elements_where(*sim_, projectile_, [](Centroid) { return true; });
+  sim_->convert_elements({piece.front()});
+  ParticleStore& p = sim_->particles_for_test();
+  p.z.back() = rear_ - 2.0 * mm;
+  p.vz.back() = -1000.0;
+  EXPECT_EQ(judge(*sim_).outcome, "no_failure");
+}
