@@ -25,7 +25,7 @@ const char* const usage =
     "usage: hvi run SCENE.json [--set key.path=value ...] [--out DIR] [--json]\n"
     "       hvi campaign CAMPAIGN.json [--db FILE] [--jobs N] [--set key.path=value ...] [--out DIR]\n"
     "       hvi ble [--db FILE] [--campaign ID] [--json] [--svg FILE]\n"
-    "       hvi serve [--db FILE] [--host 127.0.0.1] [--port 8080] [--workers N]\n"
+    "       hvi serve [--db FILE] [--host 127.0.0.1] [--port 8080] [--workers N] [--token T]\n"
     "       hvi validate piekutowski [--jobs N] [--out DIR] [--set key.path=value ...] [--json]\n"
     "       hvi --version | help\n"
     "\n"

@@ -53,6 +53,10 @@ OutcomeMonitor::OutcomeMonitor(const Simulation& sim) {
   const Scene& scene = sim.scene();
   wall_ = part_index(scene, scene.classify.wall);
   if (wall_ >= 0) rear_z0_ = scene.parts[wall_].front_z - scene.parts[wall_].thickness;
+  const int projectile = part_index(scene, "projectile");
+  const ElementStore& elems = sim.elements();
+  for (int e = 0; e < elems.size(); ++e)
+    if (elems.part[e] == projectile) projectile_mass_g_ += kTwoPi * elems.mass[e] * 1e3;
 }
 
 std::string OutcomeMonitor::check(const Simulation& sim) {
@@ -82,7 +86,8 @@ std::string OutcomeMonitor::check(const Simulation& sim) {
 
   // A hole through the wall: the plate body no longer reaches the axis (normal impact: the hole
   // is centred on it). Only then can material have passed through.
-  const bool hole = body_min_r > kMargin && body_min_r < std::numeric_limits<double>::max();
+  const double min_hole_r = std::max(kMargin, scene.classify.min_hole_radius_elements * scene.mesh.size);
+  const bool hole = body_min_r > min_hole_r && body_min_r < std::numeric_limits<double>::max();
   if (!perforation_ && hole) {
     // (1) material of other parts beyond the rear face, inside the hole's radius: it came through.
     OutcomeEvidence ev;
@@ -139,7 +144,7 @@ std::string OutcomeMonitor::check(const Simulation& sim) {
       for (int n : elems.nodes[e]) { r += 0.25 * nodes.r[n]; z += 0.25 * nodes.z[n]; vz += 0.25 * nodes.vz[n]; }
       consider(r, z, vz, elems.mass[e]);
     }
-    if (ev.count > 0) {
+    if (ev.count > 0 && ev.mass_g >= scene.classify.min_spall_mass_fraction * projectile_mass_g_) {
       ev.criterion = "wall material detached from its rear face, moving away";
       ev.material = scene.parts[wall_].name;
       ev.time_us = t_us;

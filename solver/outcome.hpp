@@ -30,6 +30,7 @@ class OutcomeMonitor {
  private:
   int wall_ = -1;
   double rear_z0_ = 0;         // initial rear face
+  double projectile_mass_g_ = 0;
   double peak_wall_ke_ = 0, peak_time_ = 0;
   std::optional<OutcomeEvidence> perforation_, spall_;
 };

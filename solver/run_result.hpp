@@ -66,6 +66,8 @@ struct RunResult {
   double us_per_element_cycle = 0;
   Measurements measurements;
   std::vector<std::string> warnings;
+  std::vector<std::string> notes;      // what the run left out and when (dormant parts)
+  double skipped_element_cycles_fraction = 0;  // element updates left out (dormant parts) / all
   std::string hdf5_path;
   std::vector<HistorySample> history;
 };

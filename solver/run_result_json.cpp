@@ -64,6 +64,8 @@ json to_json(const RunResult& result) {
   j["us_per_element_cycle"] = finite_or_null(result.us_per_element_cycle);
   j["energy"] = {{"initial", ledger(result.initial_energy)}, {"final", ledger(result.final_energy)}};
   j["warnings"] = result.warnings;
+  j["notes"] = result.notes;
+  j["skipped_element_cycles_fraction"] = finite_or_null(result.skipped_element_cycles_fraction);
   j["hdf5"] = result.hdf5_path.empty() ? json(nullptr) : json(result.hdf5_path);
   return j;
 }

@@ -60,6 +60,7 @@ struct SolverSpec {
   double erosion_dt_ratio = 0.05;      // with failure on: an element whose step falls below this fraction of
                                        // the initial element step converts to a particle
   double dt_collapse_ratio = 1e-3;     // dt below this fraction of the first step: status error
+  bool dormant_parts = true;           // leave parts at rest out of the loops until material nears them
   long max_steps = 50000000;
 };
 
@@ -78,6 +79,11 @@ struct ClassifySpec {
   bool stop_when_decided = true;  // stop once perforation is seen or the wall has settled
   double check_interval = 0.25e-6;
   double settled_fraction = 0.02;  // wall settled: its kinetic energy below this fraction of its peak
+  // Resolution thresholds (docs/measurements.md): a hole counts once its radius spans this many
+  // elements (a single ring of axis elements lost is below what the mesh resolves), and detached
+  // material counts as spall once its mass reaches this fraction of the projectile's.
+  double min_hole_radius_elements = 2.0;
+  double min_spall_mass_fraction = 0.01;
 };
 
 struct OutputSpec {

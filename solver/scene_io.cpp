@@ -175,6 +175,7 @@ SolverSpec read_solver(ObjectReader r) {
   s.energy_error_limit = r.number("energy_error_limit", s.energy_error_limit, gt_le(0, 1));
   s.erosion_dt_ratio = r.number("erosion_dt_ratio", s.erosion_dt_ratio, ge_le(0, 0.5));
   s.dt_collapse_ratio = r.number("dt_collapse_ratio", s.dt_collapse_ratio, gt_lt(0, 1));
+  s.dormant_parts = r.boolean("dormant_parts", s.dormant_parts);
   s.max_steps = r.integer("max_steps", s.max_steps, 1, 1'000'000'000'000L);
   r.finish();
   return s;
@@ -307,6 +308,10 @@ Scene scene_from_json(const json& root, const std::string& default_name) {
     scene.classify.stop_when_decided = c.boolean("stop_when_decided", true);
     scene.classify.check_interval = c.number("check_interval_us", scene.classify.check_interval / us, gt_le(0.01, 100)) * us;
     scene.classify.settled_fraction = c.number("settled_fraction", scene.classify.settled_fraction, gt_le(0, 0.5));
+    scene.classify.min_hole_radius_elements =
+        c.number("min_hole_radius_elements", scene.classify.min_hole_radius_elements, ge_le(0, 100));
+    scene.classify.min_spall_mass_fraction =
+        c.number("min_spall_mass_fraction", scene.classify.min_spall_mass_fraction, ge_le(0, 1));
     c.finish();
   }
 

@@ -123,8 +123,9 @@ void Simulation::calc_forces_for_elems() {
   const double* vr = nodes_.vr.data();
   const double* vz = nodes_.vz.data();
   static const double h[4] = {1.0, -1.0, 1.0, -1.0};
+  const bool any_dormant = dormant_count_ > 0;
   for (int e = 0; e < ne; ++e) {
-    if (!elems_.alive[e]) continue;
+    if (!elems_.alive[e] || (any_dormant && dormant_[elems_.part[e]])) continue;
     const auto& nd = elems_.nodes[e];
     double r[4], z[4];
     for (int i = 0; i < 4; ++i) { r[i] = xr[nd[i]]; z[i] = xz[nd[i]]; }
@@ -170,8 +171,10 @@ void Simulation::calc_contact_forces(double dt) {
 void Simulation::advance_nodes(double dt) {
   const int nn = nodes_.size();
   double ke = 0, pz = 0, whg = 0, wc = 0;
+  const bool any_dormant = dormant_count_ > 0;
   for (int n = 0; n < nn; ++n) {
     if (!(nodes_.mass[n] > 0.0)) continue;  // no live element left around it
+    if (any_dormant && dormant_[nodes_.part[n]]) continue;  // at rest, no force: nothing changes
     const double inv_m = 1.0 / nodes_.mass[n];
     double vr = nodes_.vr[n] + dt * nodes_.fr[n] * inv_m;
     double vz = nodes_.vz[n] + dt * nodes_.fz[n] * inv_m;
@@ -316,8 +319,11 @@ double Simulation::update_elems(double dt) {
   double dt_min = std::numeric_limits<double>::max();
   double internal = 0;
   const bool failure = scene_.solver.failure;
+  const bool any_dormant = dormant_count_ > 0;
   for (int e = 0; e < ne; ++e) {
     if (!elems_.alive[e]) continue;
+    if (any_dormant && dormant_[elems_.part[e]]) { skipped_element_cycles_ += 1; continue; }
+    element_cycles_ += 1;
     const auto& nd = elems_.nodes[e];
     const PartModel& model = models_[elems_.part[e]];
     double r[4], z[4], rh[4], zh[4], ur[4], uz[4];
@@ -562,10 +568,61 @@ void Simulation::begin() {
 
   dt_ = std::min(sp.cfl_safety * initial_time_step(), contact_->time_step_limit(nodes_, sp.contact_closing_fraction));
   dt_first_ = min_dt_ = dt_;
+  init_dormant_parts();
   erosion_dt_ = sp.erosion_dt_ratio * initial_time_step();
   record_history(t_, dt_);
   write_due_snapshots();
   last_progress_ = loop_start_ = Clock::now();
+}
+
+void Simulation::init_dormant_parts() {
+  const int np = static_cast<int>(scene_.parts.size());
+  dormant_.assign(np, 0);
+  dormant_box_.assign(np, {1e300, -1e300, 1e300, -1e300});
+  dormant_count_ = 0;
+  if (!scene_.solver.dormant_parts) return;
+  // Candidates: parts whose every node is at rest (the initial stress is zero everywhere).
+  std::vector<char> moving(np, 0);
+  for (int n = 0; n < nodes_.size(); ++n) {
+    const int p = nodes_.part[n];
+    if (nodes_.vr[n] != 0.0 || nodes_.vz[n] != 0.0) moving[p] = 1;
+    DormantPart& b = dormant_box_[p];
+    b.r0 = std::min(b.r0, nodes_.r[n]); b.r1 = std::max(b.r1, nodes_.r[n]);
+    b.z0 = std::min(b.z0, nodes_.z[n]); b.z1 = std::max(b.z1, nodes_.z[n]);
+  }
+  for (int p = 0; p < np; ++p) {
+    if (moving[p]) continue;
+    dormant_[p] = 1;
+    ++dormant_count_;
+  }
+  wake_dormant_parts();  // a part already within reach (the target under a projectile 0.05 mm away)
+}
+
+void Simulation::wake_dormant_parts() {
+  // Reach: what the fastest material can close in the next few steps, plus two elements, so the
+  // part is awake (integrated, its surfaces loaded) well before any contact force can act on it.
+  double v_max = 0;
+  for (int n = 0; n < nodes_.size(); ++n)
+    if (!dormant_[nodes_.part[n]]) v_max = std::max(v_max, std::hypot(nodes_.vr[n], nodes_.vz[n]));
+  for (int i = 0; i < particles_.size(); ++i) v_max = std::max(v_max, std::hypot(particles_.vr[i], particles_.vz[i]));
+  const double reach = 10.0 * v_max * 2.0 * dt_first_ + 2.0 * scene_.mesh.size + 1e-6;
+  for (int p = 0; p < static_cast<int>(dormant_.size()); ++p) {
+    if (!dormant_[p]) continue;
+    const DormantPart& b = dormant_box_[p];
+    auto near = [&](double r, double z) {
+      return r > b.r0 - reach && r < b.r1 + reach && z > b.z0 - reach && z < b.z1 + reach;
+    };
+    bool wake = false;
+    for (int n = 0; n < nodes_.size() && !wake; ++n)
+      if (nodes_.part[n] != p && !dormant_[nodes_.part[n]] && nodes_.mass[n] > 0.0 && near(nodes_.r[n], nodes_.z[n])) wake = true;
+    for (int i = 0; i < particles_.size() && !wake; ++i)
+      if (near(particles_.r[i], particles_.z[i])) wake = true;
+    if (!wake) continue;
+    dormant_[p] = 0;
+    --dormant_count_;
+    // Its elements join this step's update (at rest: unchanged) and so the next step's size.
+    result_.notes.push_back(scene_.parts[p].name + format(" dormant until t = %.3f us after impact", (t_ - t_impact_) * 1e6));
+  }
 }
 
 void Simulation::write_due_snapshots() {
@@ -592,6 +649,7 @@ bool Simulation::step() {
   advance_particles(dt);
   t_ += dt;
   ++steps_;
+  if (dormant_count_ > 0) wake_dormant_parts();
   const double dt_elem = update_elems(dt);
   if (dt_elem < 0.0) { fail(failure_); return false; }
   convert_failed_elems();
@@ -673,6 +731,8 @@ RunResult Simulation::finish() {
       result_.final_energy.internal > 0 ? result_.final_energy.hourglass / result_.final_energy.internal : 0.0;
   if (result_.hourglass_fraction > 0.05)
     result_.warnings.push_back(format("hourglass energy is %.1f%% of internal energy", 100 * result_.hourglass_fraction));
+  result_.skipped_element_cycles_fraction =
+      skipped_element_cycles_ + element_cycles_ > 0 ? skipped_element_cycles_ / (skipped_element_cycles_ + element_cycles_) : 0.0;
   result_.us_per_element_cycle = steps_ > 0 && elems_.size() > 0 ? 1e6 * loop_s / (double(steps_) * elems_.size()) : 0;
   if (result_.status == "ok") result_.measurements = measure(*this);
   if (writer_) {

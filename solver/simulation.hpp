@@ -99,6 +99,16 @@ class Simulation {
   double next_outcome_check_ = 0;
   std::string early_stop_;                   // why the run stopped before its end time
   bool cancelled_ = false;                   // RunOptions::cancelled said stop
+  // Dormant parts (SPEC §9: no stepping of parts that nothing touches yet): a part at rest and
+  // unstressed, with no other material within reach of its bounding box, is left out of the
+  // element and node loops; it is exactly in its initial state, so skipping it changes nothing.
+  struct DormantPart { double r0, r1, z0, z1; };  // bounding box
+  std::vector<char> dormant_;                // per part
+  std::vector<DormantPart> dormant_box_;     // per part
+  int dormant_count_ = 0;
+  double skipped_element_cycles_ = 0, element_cycles_ = 0;
+  void init_dormant_parts();
+  void wake_dormant_parts();                 // wakes any part that foreign material approaches
   // ledger accumulated by the loops (per radian)
   double kinetic_ = 0, internal_ = 0, internal_end_of_step_ = 0, hourglass_work_ = 0, contact_work_ = 0, momentum_z_ = 0;
   double particle_contact_work_ = 0;  // the particles' side of contact_work_

@@ -483,7 +483,8 @@ TEST(ConfigCli, BadArgumentsExitTwo) {
   EXPECT_FALSE(fs::exists(out));
   o = run_hvi("campaign x.json", dir);
   EXPECT_EQ(o.exit_status, 2);
-  EXPECT_NE(o.stderr_text.find("not implemented yet"), std::string::npos);
+  EXPECT_NE(o.stderr_text.find("x.json"), std::string::npos) << o.stderr_text;
+  EXPECT_FALSE(fs::exists(dir.path / "hvi.db"));
 }
 
 TEST(ConfigCli, VersionAndHelp) {

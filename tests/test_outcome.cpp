@@ -81,14 +81,24 @@ TEST_F(Classification, IntactPlateHolds) {
 
 // A through-thickness hole on the axis is perforation even before anything has passed it.
 TEST_F(Classification, HoleThroughTheThicknessIsPerforation) {
-  sim_->convert_elements(elements_where(*sim_, target_, [](Centroid c) { return c.r < 1.0 * mm; }));
+  sim_->convert_elements(elements_where(*sim_, target_, [](Centroid c) { return c.r < 1.5 * mm; }));
   const Judged j = judge(*sim_);
   EXPECT_EQ(j.outcome, "perforation");
   ASSERT_TRUE(j.evidence.has_value());
   EXPECT_EQ(j.evidence->criterion, "hole through the wall's thickness");
-  // The hole's edge is the first element column beyond r = 1 mm: 1 to 1 + h.
-  EXPECT_GE(j.evidence->hole_diameter_mm, 2.0 - 1e-9);
-  EXPECT_LE(j.evidence->hole_diameter_mm, 2.0 * (1.0 + h_ / mm) + 1e-9);
+  // The hole's edge is the first element column beyond r = 1.5 mm: 1.5 to 1.5 + h.
+  EXPECT_GE(j.evidence->hole_diameter_mm, 3.0 - 1e-9);
+  EXPECT_LE(j.evidence->hole_diameter_mm, 2.0 * (1.5 + h_ / mm) + 1e-9);
+}
+
+// A hole one element wide (the axis ring lost) is below the resolution threshold of two elements.
+TEST_F(Classification, HoleNarrowerThanTwoElementsIsNotResolved) {
+  sim_->convert_elements(elements_where(*sim_, target_, [&](Centroid c) { return c.r < 1.0 * h_; }));
+  EXPECT_EQ(judge(*sim_).outcome, "no_failure");
+  sim_->convert_elements(elements_where(*sim_, target_, [&](Centroid c) { return c.r < 2.0 * h_; }));
+  EXPECT_EQ(judge(*sim_).outcome, "no_failure");  // radius exactly 2 h: not yet beyond it
+  sim_->convert_elements(elements_where(*sim_, target_, [&](Centroid c) { return c.r < 3.0 * h_; }));
+  EXPECT_EQ(judge(*sim_).outcome, "perforation");
 }
 
 // A crater that stops one element short of the rear face is no hole.
@@ -99,7 +109,7 @@ TEST_F(Classification, DeepCraterIsNotPerforation) {
 
 // Projectile material beyond the rear face inside the hole: it passed through.
 TEST_F(Classification, MaterialBehindAHoleIsPerforationWithItsMass) {
-  sim_->convert_elements(elements_where(*sim_, target_, [](Centroid c) { return c.r < 1.0 * mm; }));
+  sim_->convert_elements(elements_where(*sim_, target_, [](Centroid c) { return c.r < 1.5 * mm; }));
   const std::vector<int> piece = elements_where(*sim_, projectile_, [](Centroid) { return true; });
   ASSERT_FALSE(piece.empty());
   const int before = sim_->particles().size();
@@ -139,6 +149,25 @@ TEST_F(Classification, DetachedRearFragmentMovingAwayIsSpall) {
   double mass_g = 0;
   for (int i = before; i < p.size(); ++i) mass_g += 2.0 * M_PI * p.mass[i] * 1e3;
   EXPECT_NEAR(j.evidence->mass_g, mass_g, 1e-12 * mass_g);
+}
+
+// A detached crumb lighter than 1% of the projectile is not spall.
+TEST_F(Classification, DetachedCrumbBelowTheMassThresholdIsNotSpall) {
+  const std::vector<int> scab =
+      elements_where(*sim_, target_, [&](Centroid c) { return c.r > 2.0 * mm && c.r < 3.0 * mm && c.z < rear_ + h_; });
+  const int before = sim_->particles().size();
+  sim_->convert_elements(scab);
+  ParticleStore& p = sim_->particles_for_test();
+  double projectile_g = 0;
+  for (int e = 0; e < sim_->elements().size(); ++e)
+    if (sim_->elements().part[e] == projectile_) projectile_g += 2.0 * M_PI * sim_->elements().mass[e] * 1e3;
+  // One particle, its mass cut to half the threshold; the others stay where they converted.
+  p.z[before] = rear_ - 2.0 * h_;
+  p.vz[before] = -200.0;
+  p.mass[before] = 0.5 * 0.01 * projectile_g / (2.0 * M_PI * 1e3);
+  EXPECT_EQ(judge(*sim_).outcome, "no_failure");
+  p.mass[before] = 1.5 * 0.01 * projectile_g / (2.0 * M_PI * 1e3);
+  EXPECT_EQ(judge(*sim_).outcome, "spall");
 }
 
 // The same elements just converted (particles at their centroids, half an element from the face)
