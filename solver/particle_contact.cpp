@@ -206,11 +206,26 @@ int ParticleContact::particle_faces(ParticleStore& P, NodeStore& nodes, const Pe
       const double len = std::sqrt(len2);
       const double out_r = tz / len, out_z = -tr / len;
       const double signed_gap = dr * out_r + dz * out_z;  // centre's distance outside the face
+      const double wa = 1.0 - xi, wb = xi;
+      const double vr_face = wa * nodes.vr[a] + wb * nodes.vr[b], vz_face = wa * nodes.vz[a] + wb * nodes.vz[b];
+      const double vr = P.vr[i] - vr_face, vz = P.vz[i] - vz_face;
       // The particle's centre must be on the outer side of the face. (Pushing out centres found
       // behind a face was tried: the push released energy nobody stored and runs went unstable.)
-      if (signed_gap <= 0.0) continue;
+      // The exception is a centre that is behind the face by less than its nominal radius and got
+      // there by its own motion: it crossed the face during this very step (outside a step ago,
+      // x^n = x^{n+1} - dt v^{n+1/2}, relative to the face) or it was already pressing on a face
+      // the step before. Its overlap was earned by the approach, so the spring stores no more than
+      // the approach brought. Without this a fast particle whose spring (fixed at dt_first) cannot
+      // stop it within its radius tunnels through the wall: debris seen behind an intact 6 mm wall.
+      bool crossed = false;
+      if (signed_gap <= 0.0) {
+        if (xi_raw < 0.0 || -signed_gap >= P.nominal_radius[i]) continue;
+        const double gap_before = signed_gap - dt * (vr * out_r + vz * out_z);
+        if (!(gap_before > 0.0 || last_overlap_[i] > 0.0)) continue;
+        crossed = true;
+      }
       double nr, nz, d;
-      if (xi_raw >= 0.0) {
+      if (xi_raw >= 0.0 || crossed) {
         nr = out_r; nz = out_z; d = signed_gap;  // face interior: along the normal
       } else {
         const double pr = dr, pz = dz;    // from the start point to the centre
@@ -218,9 +233,6 @@ int ParticleContact::particle_faces(ParticleStore& P, NodeStore& nodes, const Pe
         if (d <= 0) continue;
         nr = pr / d; nz = pz / d;
       }
-      const double wa = 1.0 - xi, wb = xi;
-      const double vr_face = wa * nodes.vr[a] + wb * nodes.vr[b], vz_face = wa * nodes.vz[a] + wb * nodes.vz[b];
-      const double vr = P.vr[i] - vr_face, vz = P.vz[i] - vz_face;
       if (d >= a_i) {
         const double closing = -(vr * nr + vz * nz);
         if (closing > 0 && d - a_i < closing * 2.0 * dt)
