@@ -212,16 +212,18 @@ int ParticleContact::particle_faces(ParticleStore& P, NodeStore& nodes, const Pe
       // The particle's centre must be on the outer side of the face. (Pushing out centres found
       // behind a face was tried: the push released energy nobody stored and runs went unstable.)
       // The exception is a centre that is behind the face by less than its nominal radius and got
-      // there by its own motion: it crossed the face during this very step (outside a step ago,
-      // x^n = x^{n+1} - dt v^{n+1/2}, relative to the face) or it was already pressing on a face
-      // the step before. Its overlap was earned by the approach, so the spring stores no more than
-      // the approach brought. Without this a fast particle whose spring (fixed at dt_first) cannot
-      // stop it within its radius tunnels through the wall: debris seen behind an intact 6 mm wall.
+      // there by its own motion: it crossed this face during the last step (outside a step ago,
+      // x^n = x^{n+1} - dt v^{n+1/2}, relative to the face) or it was already pressing on this
+      // same face the step before. Its overlap was earned by the approach, so the spring stores
+      // no more than the approach brought. Without this a fast particle whose spring (fixed at
+      // dt_first) cannot stop it within its radius tunnels through the wall: debris was seen
+      // behind an intact 6 mm rear wall.
+      const long long face_key = (static_cast<long long>(part) << 32) | sidx;
       bool crossed = false;
       if (signed_gap <= 0.0) {
         if (xi_raw < 0.0 || -signed_gap >= P.nominal_radius[i]) continue;
-        const double gap_before = signed_gap - dt * (vr * out_r + vz * out_z);
-        if (!(gap_before > 0.0 || last_overlap_[i] > 0.0)) continue;
+        const double gap_before = signed_gap - previous_dt_ * (vr * out_r + vz * out_z);
+        if (!(gap_before > 0.0 || last_face_[i] == face_key)) continue;
         crossed = true;
       }
       double nr, nz, d;
@@ -250,6 +252,7 @@ int ParticleContact::particle_faces(ParticleStore& P, NodeStore& nodes, const Pe
         if (overlap <= 0) continue;
       }
       note_overlap(i, overlap);
+      this_face_[i] = face_key;
       const double m_red = P.mass[i] * m_face / (P.mass[i] + m_face);
       const PairForce f = contact_law(params_, overlap, nr, nz, vr, vz, m_red, dt, dt_stiffness_);
       P.fr[i] += f.fr; P.fz[i] += f.fz;
@@ -336,10 +339,17 @@ int ParticleContact::apply(ParticleStore& particles, NodeStore& nodes, const Pen
   if (particles.size() == 0) { new_faces_.clear(); return 0; }
   build_particle_grid(particles);
   build_face_grid(nodes, surfaces);
+  // Surfaces rebuilt since the last step (faces exposed by conversion) renumber the segments:
+  // a remembered face would then name another one.
+  const bool faces_renumbered = !new_faces_.empty();
   fit_radii(particles, nodes, surfaces);
   last_overlap_.swap(this_overlap_);
   last_overlap_.resize(particles.size(), 0.0);  // newborn particles have earned nothing yet
   this_overlap_.assign(particles.size(), 0.0);
+  last_face_.swap(this_face_);
+  last_face_.resize(particles.size(), -1);
+  if (faces_renumbered) last_face_.assign(particles.size(), -1);
+  this_face_.assign(particles.size(), -1);
   const int touching = particle_pairs(particles, dt) + particle_faces(particles, nodes, surfaces, dt);
   // While springs are loaded or about to be, resolve each contact in about ten steps or more (the
   // contact lasts pi / omega = pi dt_k / sqrt(s); at s = 0.4 that is ~5 dt_k, so dt <= dt_k / 2).

@@ -68,6 +68,8 @@ class ParticleContact {
 
   ParticleContactParams params_;
   std::vector<double> last_overlap_, this_overlap_;  // per particle: its deepest contact
+  // per particle: the face it pressed on last step / this step (part << 32 | segment; -1: none)
+  std::vector<long long> last_face_, this_face_;
   double previous_dt_ = 0, current_dt_ = 0;
   std::vector<std::array<double, 3>> new_faces_;
   std::vector<std::uint8_t> may_shrink_;
