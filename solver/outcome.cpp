@@ -136,8 +136,12 @@ std::string OutcomeMonitor::check(const Simulation& sim) {
       ev.mass_g += kTwoPi * m * 1e3;
       if (ev.count++ == 0 || z < ev.z_mm * 1e-3) { ev.r_mm = r * 1e3; ev.z_mm = z * 1e3; }
     };
+    // Particles count when their element fractured (Cockcroft–Latham or temperature): an element
+    // converted because it folded or stalled the step (mode none) is a numerical removal, and at a
+    // free rear face those were the whole of the "spall" of 0.5 mm projectiles on 4.4 mm plates.
     for (int i = 0; i < particles.size(); ++i)
-      if (particles.part[i] == wall_) consider(particles.r[i], particles.z[i], particles.vz[i], particles.mass[i]);
+      if (particles.part[i] == wall_ && (!scene.classify.spall_needs_fracture || particles.mode[i] != FailureMode::none))
+        consider(particles.r[i], particles.z[i], particles.vz[i], particles.mass[i]);
     for (int e = 0; e < elems.size(); ++e) {
       if (!elems.alive[e] || elems.part[e] != wall_ || body[e]) continue;
       double r = 0, z = 0, vz = 0;

@@ -129,7 +129,8 @@ TEST_F(Classification, MaterialBehindAHoleIsPerforationWithItsMass) {
   EXPECT_NEAR(j.evidence->z_mm, (rear_ - 2.0 * mm) / mm, 1e-9);
 }
 
-// A rear-face fragment that has separated by more than an element and keeps moving away is spall.
+// A rear-face fragment that fractured, has separated by more than an element and keeps moving away
+// is spall.
 TEST_F(Classification, DetachedRearFragmentMovingAwayIsSpall) {
   const std::vector<int> scab =
       elements_where(*sim_, target_, [&](Centroid c) { return c.r > 2.0 * mm && c.r < 3.0 * mm && c.z < rear_ + h_; });
@@ -141,6 +142,9 @@ TEST_F(Classification, DetachedRearFragmentMovingAwayIsSpall) {
     p.z[i] = rear_ - 2.0 * h_;
     p.vz[i] = -200.0;
   }
+  // Converted as if folded (mode none): a numerical removal, not a fracture, so not spall.
+  EXPECT_EQ(judge(*sim_).outcome, "no_failure");
+  for (int i = before; i < p.size(); ++i) p.mode[i] = FailureMode::cockcroft_latham;
   const Judged j = judge(*sim_);
   EXPECT_EQ(j.outcome, "spall");
   ASSERT_TRUE(j.evidence.has_value());
@@ -161,7 +165,8 @@ TEST_F(Classification, DetachedCrumbBelowTheMassThresholdIsNotSpall) {
   double projectile_g = 0;
   for (int e = 0; e < sim_->elements().size(); ++e)
     if (sim_->elements().part[e] == projectile_) projectile_g += 2.0 * M_PI * sim_->elements().mass[e] * 1e3;
-  // One particle, its mass cut to half the threshold; the others stay where they converted.
+  // One fractured particle, its mass cut to half the threshold; the others stay where they converted.
+  p.mode[before] = FailureMode::cockcroft_latham;
   p.z[before] = rear_ - 2.0 * h_;
   p.vz[before] = -200.0;
   p.mass[before] = 0.5 * 0.01 * projectile_g / (2.0 * M_PI * 1e3);
@@ -178,7 +183,10 @@ TEST_F(Classification, JustConvertedOrReturningFragmentIsNotSpall) {
   const int before = sim_->particles().size();
   sim_->convert_elements(scab);
   ParticleStore& p = sim_->particles_for_test();
-  for (int i = before; i < p.size(); ++i) p.vz[i] = -200.0;
+  for (int i = before; i < p.size(); ++i) {
+    p.vz[i] = -200.0;
+    p.mode[i] = FailureMode::temperature;
+  }
   EXPECT_EQ(judge(*sim_).outcome, "no_failure");
   for (int i = before; i < p.size(); ++i) {
     p.z[i] = rear_ - 2.0 * h_;
