@@ -19,6 +19,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # The solver library: one concept per file under solver/.
 file(GLOB HVI_SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/solver/*.cpp)
@@ -42,10 +43,23 @@ add_library(hvi_db STATIC ${HVI_DB_SOURCES})
 target_include_directories(hvi_db PUBLIC ${CMAKE_SOURCE_DIR}/db)
 target_link_libraries(hvi_db PUBLIC hvi_solver SQLite::SQLite3)
 
+# Studies: mesh convergence with Richardson estimates, parametric sweeps, the stability cases and
+# the report that collects them (issue 6); also the reference data and tables the reports share.
+file(GLOB HVI_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/study/*.cpp)
+add_library(hvi_study STATIC ${HVI_STUDY_SOURCES})
+target_include_directories(hvi_study PUBLIC ${CMAKE_SOURCE_DIR}/study)
+target_link_libraries(hvi_study PUBLIC hvi_solver hvi_campaign hvi_db)
+
+# The HTTP service: the API, workers over the store's queue, the page (SPEC §7; docs/http-api.md).
+file(GLOB HVI_SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/server/*.cpp)
+add_library(hvi_server STATIC ${HVI_SERVER_SOURCES})
+target_include_directories(hvi_server PUBLIC ${CMAKE_SOURCE_DIR}/server)
+target_link_libraries(hvi_server PUBLIC hvi_campaign hvi_db PRIVATE PkgConfig::HTTPLIB)
+
 # The one binary.
 file(GLOB HVI_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.cpp)
 add_executable(hvi ${HVI_APP_SOURCES})
-target_link_libraries(hvi PRIVATE hvi_solver hvi_campaign hvi_db)
+target_link_libraries(hvi PRIVATE hvi_solver hvi_campaign hvi_db hvi_study hvi_server)
 
 # Tests: every tests/test_*.cpp is one GoogleTest executable; each TEST is one ctest case.
 enable_testing()
@@ -54,7 +68,7 @@ file(GLOB HVI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cp
 foreach(test_source ${HVI_TEST_SOURCES})
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source})
-  target_link_libraries(${test_name} PRIVATE hvi_solver hvi_campaign hvi_db GTest::gtest_main)
+  target_link_libraries(${test_name} PRIVATE hvi_solver hvi_campaign hvi_db hvi_study GTest::gtest_main)
   target_compile_definitions(${test_name} PRIVATE HVI_BINARY="$<TARGET_FILE:hvi>"
                                                   HVI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(${test_name} hvi)
@@ -65,10 +79,17 @@ foreach(test_source ${HVI_TEST_SOURCES})
                          DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
     gtest_discover_tests(${test_name} TEST_FILTER "PiekutowskiReference.*"
                          DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS "validation")
+  elseif(test_name STREQUAL "test_stability")
+    # Extreme cases (issue 6, item 3): each case bounds its own wall time; the ctest timeout is the
+    # backstop. Label "stability" (ctest -L stability).
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS "stability")
   else()
     gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
   endif()
 endforeach()
+
+# The server tests also talk HTTP themselves and read Chromium's PNG screenshots (zlib).
+target_link_libraries(test_server PRIVATE hvi_server PkgConfig::HTTPLIB ZLIB::ZLIB)
 
 # Benchmarks print figures; they are not tests.
 file(GLOB HVI_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)

@@ -15,6 +15,7 @@
 #include "campaign_runner.hpp"
 #include "campaign_spec.hpp"
 #include "cli_options.hpp"
+#include "output_files.hpp"
 #include "run_store.hpp"
 
 namespace hvi::cli {
@@ -40,16 +41,6 @@ constexpr int exit_ok = 0, exit_failed = 1, exit_bad_input = 2;
 
 std::atomic<bool> interrupted{false};
 extern "C" void on_interrupt(int) { interrupted.store(true); }
-
-void write_text_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
-}
 
 }  // namespace
 
@@ -99,8 +90,8 @@ int command_campaign(const std::vector<std::string>& args) {
     std::error_code ec;
     fs::create_directories(out_dir, ec);
     if (!ec) {
-      write_text_atomically(fs::path(out_dir) / "ble.json", doc.dump(2) + "\n");
-      write_text_atomically(fs::path(out_dir) / "ble.svg", ble_plot_svg(doc));
+      study::write_atomically(fs::path(out_dir) / "ble.json", doc.dump(2) + "\n");
+      study::write_atomically(fs::path(out_dir) / "ble.svg", ble_plot_svg(doc));
     } else {
       std::cerr << "hvi: warning: cannot create " << out_dir << ": " << ec.message() << "\n";
     }
@@ -152,7 +143,7 @@ int command_ble(const std::vector<std::string>& args) {
       return exit_bad_input;
     }
     const json doc = ble_document(store, campaign);
-    if (!svg.empty()) write_text_atomically(svg, ble_plot_svg(doc));
+    if (!svg.empty()) study::write_atomically(svg, ble_plot_svg(doc));
     if (as_json)
       std::cout << doc.dump(2) << std::endl;
     else

@@ -12,8 +12,11 @@
 #include "config_error.hpp"
 #include "run_result_json.hpp"
 #include "scene_io.hpp"
+#include "serve.hpp"
 #include "solver.hpp"
+#include "study.hpp"
 #include "validate.hpp"
+#include "validate_whipple.hpp"
 
 namespace {
 
@@ -27,6 +30,8 @@ const char* const usage =
     "       hvi ble [--db FILE] [--campaign ID] [--json] [--svg FILE]\n"
     "       hvi serve [--db FILE] [--host 127.0.0.1] [--port 8080] [--workers N] [--token T]\n"
     "       hvi validate piekutowski [--jobs N] [--out DIR] [--set key.path=value ...] [--json]\n"
+    "       hvi validate whipple [--jobs N] [--limit K] [--every M] [--db FILE] [--out DIR] [--set ...] [--json]\n"
+    "       hvi study convergence|sweep|critical|stability|report ... (hvi study --help)\n"
     "       hvi --version | help\n"
     "\n"
     "run: simulate one scene (docs/scene-format.md). --set overrides a field of the scene file by its\n"
@@ -195,17 +200,18 @@ int main(int argc, char** argv) {
     return exit_ok;
   }
   if (command == "help" || command == "--help" || command == "-h") {
-    std::cout << usage << "\n" << hvi::cli::campaign_help << "\n" << hvi::cli::validate_help;
+    std::cout << usage << "\n" << hvi::cli::campaign_help << "\n" << hvi::cli::serve_help << "\n" << hvi::cli::validate_help << "\n" << hvi::cli::validate_whipple_help
+              << "\n" << hvi::cli::study_help;
     return exit_ok;
   }
   if (command == "run") return command_run({args.begin() + 1, args.end()});
+  if (command == "validate" && args.size() > 1 && args[1] == "whipple")
+    return hvi::cli::command_validate_whipple({args.begin() + 2, args.end()});
   if (command == "validate") return hvi::cli::command_validate({args.begin() + 1, args.end()});
   if (command == "campaign") return hvi::cli::command_campaign({args.begin() + 1, args.end()});
   if (command == "ble") return hvi::cli::command_ble({args.begin() + 1, args.end()});
-  if (command == "serve" || command == "study") {
-    std::cerr << "hvi: " << command << ": not implemented yet\n";
-    return exit_bad_input;
-  }
+  if (command == "serve") return hvi::cli::command_serve({args.begin() + 1, args.end()});
+  if (command == "study") return hvi::cli::command_study({args.begin() + 1, args.end()});
   std::cerr << "hvi: error: " << command << ": unknown command (see hvi help)\n";
   return exit_bad_input;
 }

@@ -22,9 +22,12 @@
 #include <vector>
 
 #include "config_error.hpp"
+#include "output_files.hpp"
+#include "piekutowski_reference.hpp"
 #include "run_result_json.hpp"
 #include "scene_io.hpp"
 #include "solver.hpp"
+#include "table.hpp"
 
 namespace hvi::cli {
 
@@ -43,6 +46,17 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
+// Shared with the studies (study/): reference data, tables, result files.
+using study::find_reference;
+using study::finite_or_null;
+using study::format;
+using study::load_reference;
+using study::ReferenceMetric;
+using study::reference_dir;
+using study::ReferenceRow;
+using study::Table;
+using study::value_or_null;
+using study::write_atomically;
 
 constexpr int exit_ok = 0, exit_run_error = 1, exit_bad_input = 2;
 
@@ -50,7 +64,6 @@ constexpr int exit_ok = 0, exit_run_error = 1, exit_bad_input = 2;
 constexpr double residual_tolerance_pp = 2.0;   // percentage points of impact velocity
 constexpr double hole_tolerance_pct = 15.0;     // % of the measured hole diameter
 constexpr double cloud_tolerance_pct = 25.0;    // % of the measured cloud diameter
-constexpr double reference_match_mm = 1e-3;    // a reference row belongs to the shot of its t_mm
 
 const char* const lsdyna_rule =
     "ours beats LS-DYNA on a metric when |ours - exp| < min(|lin - exp|, |nonlin - exp|) (the better of "
@@ -108,72 +121,7 @@ fs::path configs_dir() {
   return env && *env ? fs::path(env) : fs::path(HVI_CONFIG_DIR);
 }
 
-// $HVI_REFERENCE_DIR, else shared/reference beside the source tree (<source>/configs/../../shared).
-fs::path reference_dir() {
-  const char* env = std::getenv("HVI_REFERENCE_DIR");
-  if (env && *env) return fs::path(env);
-  return (fs::path(HVI_CONFIG_DIR) / ".." / ".." / "shared" / "reference").lexically_normal();
-}
-
 // ---- reference data ---------------------------------------------------------------------------
-
-// One metric of one shot: experiment and the two LS-DYNA models (null = not measured).
-struct ReferenceMetric {
-  std::optional<double> exp, lin, nonlin;
-};
-
-struct ReferenceRow {
-  double t_over_d = 0, t_mm = 0, v_km_s = 0;
-  ReferenceMetric residual_pct, hole_mm, cloud_mm;
-};
-
-// Reads reference/piekutowski.json by its column names, so a reordered file still reads right.
-std::vector<ReferenceRow> load_reference(const fs::path& file) {
-  const json root = load_json_file(file.string());
-  const std::string where = file.string();
-  if (!root.contains("columns") || !root["columns"].is_array() || !root.contains("rows") ||
-      !root["rows"].is_array())
-    throw ConfigError(where, "needs arrays \"columns\" and \"rows\"");
-  std::map<std::string, std::size_t> column;
-  for (std::size_t i = 0; i < root["columns"].size(); ++i)
-    if (root["columns"][i].is_string()) column[root["columns"][i].get<std::string>()] = i;
-  const char* const needed[] = {"t_over_D",     "t_mm",         "v_km_s",          "resid_exp_pct",
-                                "resid_lin_pct", "resid_nonlin_pct", "cloud_exp_mm", "cloud_lin_mm",
-                                "cloud_nonlin_mm", "hole_exp_mm", "hole_lin_mm",     "hole_nonlin_mm"};
-  for (const char* name : needed)
-    if (!column.count(name)) throw ConfigError(where, std::string("column \"") + name + "\" is missing");
-
-  std::vector<ReferenceRow> rows;
-  for (std::size_t r = 0; r < root["rows"].size(); ++r) {
-    const json& row = root["rows"][r];
-    const std::string row_field = where + ": rows[" + std::to_string(r) + "]";
-    if (!row.is_array() || row.size() != root["columns"].size())
-      throw ConfigError(row_field, "must be an array with one value per column");
-    const auto optional_value = [&](const char* name) -> std::optional<double> {
-      const json& x = row[column.at(name)];
-      if (x.is_null()) return std::nullopt;
-      if (!x.is_number() || !std::isfinite(x.get<double>()))
-        throw ConfigError(row_field, std::string(name) + " must be a number or null");
-      return x.get<double>();
-    };
-    const auto value = [&](const char* name) {
-      const std::optional<double> x = optional_value(name);
-      if (!x) throw ConfigError(row_field, std::string(name) + " must be a number");
-      return *x;
-    };
-    ReferenceRow ref;
-    ref.t_over_d = value("t_over_D");
-    ref.t_mm = value("t_mm");
-    ref.v_km_s = value("v_km_s");
-    ref.residual_pct = {optional_value("resid_exp_pct"), optional_value("resid_lin_pct"),
-                        optional_value("resid_nonlin_pct")};
-    ref.hole_mm = {optional_value("hole_exp_mm"), optional_value("hole_lin_mm"), optional_value("hole_nonlin_mm")};
-    ref.cloud_mm = {optional_value("cloud_exp_mm"), optional_value("cloud_lin_mm"),
-                    optional_value("cloud_nonlin_mm")};
-    rows.push_back(ref);
-  }
-  return rows;
-}
 
 // ---- shots ------------------------------------------------------------------------------------
 
@@ -227,25 +175,13 @@ std::vector<Shot> load_shots(const fs::path& dir, const std::vector<std::string>
     shot.thickness_mm = target->thickness * 1e3;
     shot.velocity_km_s = std::hypot(projectile->velocity_r, projectile->velocity_z) * 1e-3;
     shot.t_over_d = shot.thickness_mm / shot.diameter_mm;
-    for (const ReferenceRow& row : reference)
-      if (std::abs(row.t_mm - shot.thickness_mm) <= reference_match_mm) shot.reference = row;
+    shot.reference = find_reference(reference, shot.thickness_mm);
     shots.push_back(std::move(shot));
   }
   std::sort(shots.begin(), shots.end(), [](const Shot& a, const Shot& b) {
     return a.t_over_d != b.t_over_d ? a.t_over_d < b.t_over_d : a.id < b.id;
   });
   return shots;
-}
-
-// tmp + rename: a reader never sees a half-written file.
-void write_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
 }
 
 // One run, as `hvi run --out <out>/<shot>` would leave it: scene.json, summary.json, run.h5.
@@ -357,60 +293,8 @@ ShotVerdict judge(const Shot& shot) {
 
 // ---- formatting -------------------------------------------------------------------------------
 
-std::string format(const char* spec, double x) {
-  char text[64];
-  std::snprintf(text, sizeof text, spec, x);
-  return text;
-}
-
-std::string format(const char* spec, const std::optional<double>& x) {
-  return x && std::isfinite(*x) ? format(spec, *x) : "-";
-}
-
 std::string pass_text(const std::optional<bool>& pass) { return !pass ? "n/a" : *pass ? "PASS" : "FAIL"; }
 std::string yes_no(const std::optional<bool>& b) { return !b ? "n/a" : *b ? "yes" : "no"; }
-
-json value_or_null(const std::optional<double>& x) { return x && std::isfinite(*x) ? json(*x) : json(nullptr); }
-json value_or_null(const std::optional<bool>& b) { return b ? json(*b) : json(nullptr); }
-json finite_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
-
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::size_t left_columns = 1;  // left-aligned leading columns (names); the rest are numbers
-
-  std::string text() const {
-    std::vector<std::size_t> width(header.size());
-    for (std::size_t j = 0; j < header.size(); ++j) width[j] = header[j].size();
-    for (const auto& row : rows)
-      for (std::size_t j = 0; j < row.size(); ++j) width[j] = std::max(width[j], row[j].size());
-    const auto line = [&](const std::vector<std::string>& cells) {
-      std::string out;
-      for (std::size_t j = 0; j < cells.size(); ++j) {
-        const std::string pad(width[j] - cells[j].size(), ' ');
-        out += (j ? "  " : "") + (j < left_columns ? cells[j] + pad : pad + cells[j]);
-      }
-      while (!out.empty() && out.back() == ' ') out.pop_back();
-      return out + "\n";
-    };
-    std::string out = line(header);
-    for (const auto& row : rows) out += line(row);
-    return out;
-  }
-
-  std::string markdown() const {
-    const auto line = [](const std::vector<std::string>& cells) {
-      std::string out = "|";
-      for (const std::string& c : cells) out += " " + c + " |";
-      return out + "\n";
-    };
-    std::string out = line(header) + "|";
-    for (std::size_t j = 0; j < header.size(); ++j) out += j < left_columns ? "---|" : "---:|";
-    out += "\n";
-    for (const auto& row : rows) out += line(row);
-    return out;
-  }
-};
 
 Table results_table(const std::vector<Shot>& shots, const std::vector<ShotVerdict>& verdicts) {
   Table t;

@@ -67,6 +67,23 @@ CREATE TABLE IF NOT EXISTS work_queue (
 CREATE INDEX IF NOT EXISTS work_queue_by_state ON work_queue(state, id);
 )sql";
 
+// Version 2 adds the server's single-run requests (a v1 file gains them on open). A request is
+// found again by its scene's input hash; work_queue items are found by what they are for.
+constexpr std::string_view schema_v2 = R"sql(
+CREATE TABLE IF NOT EXISTS run_requests (
+  id          INTEGER PRIMARY KEY,
+  input_hash  TEXT NOT NULL CHECK (length(input_hash) = 64),
+  input_json  TEXT NOT NULL,
+  state       TEXT NOT NULL CHECK (state IN ('queued', 'running', 'done', 'cancelled', 'error')),
+  run_id      INTEGER REFERENCES runs(id),
+  error       TEXT,
+  created_at  TEXT NOT NULL,
+  updated_at  TEXT NOT NULL
+);
+CREATE INDEX IF NOT EXISTS run_requests_by_hash ON run_requests(input_hash, state);
+CREATE INDEX IF NOT EXISTS work_queue_by_ref ON work_queue(kind, ref_id, state);
+)sql";
+
 // The current time as stored, evaluated by SQLite so every connection uses one clock and format.
 #define HVI_NOW "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')"
 
@@ -164,6 +181,22 @@ Campaign read_campaign(const Statement& row) {
   return c;
 }
 
+constexpr std::string_view run_request_columns =
+    "id, input_hash, input_json, state, run_id, error, created_at, updated_at";
+
+RunRequest read_run_request(const Statement& row) {
+  RunRequest r;
+  r.id = row.column_int(0);
+  r.input_hash = row.column_text(1);
+  r.input = parse_column(row, 2, "run_requests.input_json");
+  r.state = parse_campaign_state(row.column_text(3));
+  if (!row.is_null(4)) r.run_id = row.column_int(4);
+  r.error = row.column_text(5);
+  r.created_at = row.column_text(6);
+  r.updated_at = row.column_text(7);
+  return r;
+}
+
 constexpr std::string_view work_columns = "id, kind, ref_id, state, claimed_by, claimed_at, updated_at";
 
 WorkItem read_work(const Statement& row) {
@@ -224,10 +257,9 @@ RunStore::RunStore(const std::string& path, std::chrono::milliseconds busy_timeo
   if (found > schema_version)
     throw StoreError(path + ": database schema version " + std::to_string(found) +
                      " is newer than this hvi understands (" + std::to_string(schema_version) + ")");
-  if (found < schema_version) {
-    db_.exec_script(schema_v1);
-    db_.exec_script("PRAGMA user_version = 1");
-  }
+  if (found < 1) db_.exec_script(schema_v1);
+  if (found < 2) db_.exec_script(schema_v2);
+  if (found < schema_version) db_.exec_script("PRAGMA user_version = " + std::to_string(schema_version));
   tx.commit();
 }
 
@@ -453,6 +485,121 @@ int RunStore::requeue_stale(std::chrono::seconds older_than) {
   const int requeued = db_.changes();
   tx.commit();
   return requeued;
+}
+
+QueueCounts RunStore::queue_counts() {
+  std::lock_guard lock(mutex_);
+  Statement select(db_, "SELECT state, count(*) FROM work_queue GROUP BY state");
+  QueueCounts counts;
+  while (select.step()) {
+    const int n = static_cast<int>(select.column_int(1));
+    switch (parse_work_state(select.column_text(0))) {
+      case WorkState::queued: counts.queued = n; break;
+      case WorkState::running: counts.running = n; break;
+      case WorkState::done: counts.done = n; break;
+      case WorkState::cancelled: counts.cancelled = n; break;
+    }
+  }
+  return counts;
+}
+
+CampaignState RunStore::queue_campaign(std::int64_t campaign_id) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(db_);
+  Statement campaign(db_, "SELECT state FROM campaigns WHERE id = ?1");
+  campaign.bind(1, campaign_id);
+  if (!campaign.step()) throw StoreError(db_.path() + ": no campaign " + std::to_string(campaign_id));
+  const CampaignState state = parse_campaign_state(campaign.column_text(0));
+  if (state == CampaignState::done) return state;  // rolled back: nothing was written
+  Statement active(db_,
+                   "SELECT state FROM work_queue WHERE kind = 'campaign' AND ref_id = ?1 "
+                   "AND state IN ('queued', 'running') ORDER BY id LIMIT 1");
+  active.bind(1, campaign_id);
+  if (active.step())
+    return parse_work_state(active.column_text(0)) == WorkState::running ? CampaignState::running
+                                                                        : CampaignState::queued;
+  Statement insert(db_, "INSERT INTO work_queue (kind, ref_id, state, updated_at) VALUES ('campaign', ?1, 'queued', " HVI_NOW ")");
+  insert.bind(1, campaign_id).run();
+  Statement update(db_, "UPDATE campaigns SET state = 'queued', error = NULL, updated_at = " HVI_NOW " WHERE id = ?1");
+  update.bind(1, campaign_id).run();
+  tx.commit();
+  return CampaignState::queued;
+}
+
+RunSubmission RunStore::submit_run_request(const json& resolved_scene) {
+  std::lock_guard lock(mutex_);
+  const std::string hash = input_hash(resolved_scene);
+  Transaction tx(db_);
+  RunSubmission out;
+  Statement existing(db_, sql({"SELECT ", run_request_columns, " FROM run_requests WHERE input_hash = ?1 "
+                               "AND state IN ('queued', 'running', 'done') ORDER BY id LIMIT 1"}));
+  existing.bind(1, hash);
+  if (existing.step()) {
+    out.request = read_run_request(existing);
+    out.existing = true;
+    return out;  // rolled back: nothing was written
+  }
+  Statement stored(db_, "SELECT id FROM runs WHERE input_hash = ?1");
+  stored.bind(1, hash);
+  const bool ran = stored.step();
+  Statement insert(db_,
+                   "INSERT INTO run_requests (input_hash, input_json, state, run_id, created_at, updated_at) "
+                   "VALUES (?1, ?2, ?3, ?4, " HVI_NOW ", " HVI_NOW ")");
+  insert.bind(1, hash).bind(2, canonical_json(resolved_scene)).bind(3, ran ? "done" : "queued");
+  if (ran) insert.bind(4, stored.column_int(0));
+  else insert.bind(4, nullptr);
+  insert.run();
+  const std::int64_t id = db_.last_insert_rowid();
+  if (!ran) {
+    Statement enqueue(db_, "INSERT INTO work_queue (kind, ref_id, state, updated_at) VALUES ('run', ?1, 'queued', " HVI_NOW ")");
+    enqueue.bind(1, id).run();
+  }
+  Statement select(db_, sql({"SELECT ", run_request_columns, " FROM run_requests WHERE id = ?1"}));
+  select.bind(1, id);
+  if (!select.step()) throw StoreError(db_.path() + ": run request " + std::to_string(id) + " vanished while being stored");
+  out.request = read_run_request(select);
+  tx.commit();
+  return out;
+}
+
+bool RunStore::cancel_queued(WorkKind kind, std::int64_t ref_id) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(db_);
+  Statement cancel(db_,
+                   "UPDATE work_queue SET state = 'cancelled', updated_at = " HVI_NOW
+                   " WHERE kind = ?1 AND ref_id = ?2 AND state = 'queued'");
+  cancel.bind(1, to_string(kind)).bind(2, ref_id).run();
+  if (db_.changes() == 0) return false;
+  Statement mark(db_, kind == WorkKind::campaign
+                          ? "UPDATE campaigns SET state = 'cancelled', updated_at = " HVI_NOW " WHERE id = ?1"
+                          : "UPDATE run_requests SET state = 'cancelled', updated_at = " HVI_NOW " WHERE id = ?1");
+  mark.bind(1, ref_id).run();
+  tx.commit();
+  return true;
+}
+
+std::optional<RunRequest> RunStore::get_run_request(std::int64_t id) {
+  std::lock_guard lock(mutex_);
+  Statement select(db_, sql({"SELECT ", run_request_columns, " FROM run_requests WHERE id = ?1"}));
+  select.bind(1, id);
+  if (!select.step()) return std::nullopt;
+  return read_run_request(select);
+}
+
+void RunStore::set_run_request_state(std::int64_t id, CampaignState state, std::optional<std::int64_t> run_id,
+                                     const std::string& error) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(db_);
+  Statement update(db_,
+                   "UPDATE run_requests SET state = ?2, run_id = coalesce(?3, run_id), error = ?4, "
+                   "updated_at = " HVI_NOW " WHERE id = ?1");
+  update.bind(1, id).bind(2, to_string(state));
+  if (run_id) update.bind(3, *run_id);
+  else update.bind(3, nullptr);
+  bind_text_or_null(update, 4, error);
+  update.run();
+  if (db_.changes() == 0) throw StoreError(db_.path() + ": no run request " + std::to_string(id));
+  tx.commit();
 }
 
 }  // namespace hvi

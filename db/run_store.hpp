@@ -10,6 +10,8 @@
 //   resumed campaign replays its stored steps and continues from the first missing one.
 // - work_queue is the server's queue: claim_next hands one queued item to one worker, and
 //   requeue_stale returns the items of workers that died to the queue.
+// - run_requests holds the server's single-run requests (POST /api/runs): `runs` only holds
+//   finished runs, so a request waits here, by its input hash, until its run is stored.
 //
 // One RunStore is one connection; its methods are serialised by a mutex, so threads may share
 // one, and separate RunStores (threads or processes) on one file are safe together.
@@ -28,7 +30,7 @@
 
 namespace hvi {
 
-// A campaign's or one of its velocities' state.
+// A campaign's, one of its velocities' or a run request's state.
 enum class CampaignState { queued, running, done, cancelled, error };
 // A queue item's state; kind says what ref_id names.
 enum class WorkState { queued, running, done, cancelled };
@@ -109,16 +111,44 @@ struct CampaignRun {
 struct WorkItem {
   std::int64_t id = 0;
   WorkKind kind = WorkKind::campaign;
-  std::int64_t ref_id = 0;  // campaigns.id or runs.id, by kind
+  std::int64_t ref_id = 0;  // campaigns.id or run_requests.id, by kind
   WorkState state = WorkState::queued;
   std::string claimed_by;   // worker name; "" when unclaimed
   std::string claimed_at;
   std::string updated_at;
 };
 
+// A request to run one scene (POST /api/runs). input is the scene as submitted (the resolved
+// input); run_id names the stored run once there is one.
+struct RunRequest {
+  std::int64_t id = 0;
+  std::string input_hash;
+  nlohmann::json input;
+  CampaignState state = CampaignState::queued;  // queued, running, done, cancelled or error
+  std::optional<std::int64_t> run_id;
+  std::string error;  // message when state is error
+  std::string created_at;
+  std::string updated_at;
+};
+
+// What submit_run_request did: found a request for the same scene (queued, running or done) and
+// returned it, or made a new one (already done when the run was stored, else queued with its
+// work item).
+struct RunSubmission {
+  RunRequest request;
+  bool existing = false;
+};
+
+// How many work items are in each state (the server's health report).
+struct QueueCounts {
+  int queued = 0, running = 0, done = 0, cancelled = 0;
+};
+
 class RunStore {
  public:
-  static constexpr int schema_version = 1;  // PRAGMA user_version of the file this code writes
+  // PRAGMA user_version of the file this code writes. 2 added run_requests (a v1 file is migrated
+  // on open: the new table and indexes are created, nothing else changes).
+  static constexpr int schema_version = 2;
 
   // Opens or creates the file, in WAL mode with foreign keys on; creates the schema when absent
   // (idempotent, safe against a concurrent opener). Throws StoreError when the file is not a
@@ -166,6 +196,26 @@ class RunStore {
   // Returns to the queue every running item not updated for older_than (its worker was killed);
   // returns how many. A server starting alone on the file may pass 0 to requeue them all.
   int requeue_stale(std::chrono::seconds older_than);
+  QueueCounts queue_counts();
+
+  // Queueing by what the work is for, each one transaction, so concurrent submissions of the same
+  // work queue it once.
+  // Puts the campaign on the queue unless it is done or already has a queued or running item, and
+  // returns its state afterwards (a cancelled or failed campaign goes back to queued: it resumes).
+  // Throws StoreError when no campaign has this id.
+  CampaignState queue_campaign(std::int64_t campaign_id);
+  // The request for this scene, or a new one (see RunSubmission).
+  RunSubmission submit_run_request(const nlohmann::json& resolved_scene);
+  // Cancels the queued (not yet claimed) item of this campaign or run request and marks the
+  // campaign or request cancelled; false when it had no queued item (running ones are stopped by
+  // their worker, which then finishes them).
+  bool cancel_queued(WorkKind kind, std::int64_t ref_id);
+
+  // Run requests.
+  std::optional<RunRequest> get_run_request(std::int64_t id);
+  // Throws StoreError when no request has this id.
+  void set_run_request_state(std::int64_t id, CampaignState state, std::optional<std::int64_t> run_id = {},
+                             const std::string& error = "");
 
  private:
   std::mutex mutex_;

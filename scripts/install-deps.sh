@@ -3,7 +3,8 @@
 set -euo pipefail
 packages=(cmake g++ make pkg-config
           libeigen3-dev libhdf5-dev libsqlite3-dev libcpp-httplib-dev nlohmann-json3-dev libgtest-dev
-          hdf5-tools python3-h5py)
+          zlib1g-dev hdf5-tools python3-h5py
+          chromium)  # headless browser for the server page test (tests/test_server.cpp)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

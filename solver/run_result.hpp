@@ -58,6 +58,10 @@ struct RunResult {
   int particles = 0;
   int converted_elements = 0;
   int converted_by_distortion = 0;  // elements converted because they folded, not by a failure criterion
+  // converted_by_distortion by the safeguard that fired (issue 6): a folded corner; a crush of more
+  // than a quarter of the volume in one step; an own step below solver.erosion_dt_ratio of the
+  // first; no real sound speed (EOS tangent negative).
+  int converted_folded = 0, converted_crushed = 0, converted_small_step = 0, converted_no_sound_speed = 0;
   EnergyLedger initial_energy, final_energy;
   double energy_error = 0;     // |E_total - E_total(0)| / E_total(0)
   double momentum_error = 0;   // |P_z - P_z(0)| / |P_z(0)| (external reactions excluded: see solver)

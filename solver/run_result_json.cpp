@@ -56,6 +56,10 @@ json to_json(const RunResult& result) {
   j["nodes"] = result.nodes;
   j["converted_elements"] = result.converted_elements;
   j["converted_by_distortion"] = result.converted_by_distortion;
+  j["converted_by_safeguard"] = {{"folded", result.converted_folded},
+                                 {"crushed", result.converted_crushed},
+                                 {"small_step", result.converted_small_step},
+                                 {"no_sound_speed", result.converted_no_sound_speed}};
   j["time_us"] = finite_or_null(result.time * 1e6);
   j["final_dt_ns"] = finite_or_null(result.final_dt * 1e9);
   j["min_dt_ns"] = finite_or_null(result.min_dt * 1e9);

@@ -340,6 +340,7 @@ double Simulation::update_elems(double dt) {
         // it had (issue 6: conversion rather than a crash), counted apart from real failures.
         failed_.push_back(e);
         failed_mode_.push_back(FailureMode::none);
+        ++result_.converted_folded;
         internal += elems_.energy[e];
         continue;
       }
@@ -369,6 +370,7 @@ double Simulation::update_elems(double dt) {
       // (its viscosity would explode); it converts like a folded one (issue 6).
       failed_.push_back(e);
       failed_mode_.push_back(FailureMode::none);
+      ++result_.converted_crushed;
       internal += elems_.energy[e];
       continue;
     }
@@ -428,13 +430,33 @@ double Simulation::update_elems(double dt) {
 
     const double k = eos_bulk_stiffness(model.eos, mu, pu.energy / v0, pu.pressure);
     const double c = std::sqrt(k / model.density0 + 4.0 / 3.0 * model.shear_modulus / rho);
+    if (!(c > 0.0 && std::isfinite(c))) {
+      // No wave speed: the EOS tangent went negative (the Steinberg fit is past the maximum of A(mu),
+      // which only a crushed element reaches; issue 6 stability case tiny_elements_contact_20_km_s).
+      // A NaN speed would poison the next step's hourglass force, viscosity and time step, so the
+      // element converts like a crushed one, or the run stops.
+      if (failure) {
+        if (failed_.empty() || failed_.back() != e) {  // not already failing by a criterion this step
+          failed_.push_back(e);
+          failed_mode_.push_back(FailureMode::none);
+          ++result_.converted_no_sound_speed;
+        }
+        continue;
+      }
+      failure_ = "element " + std::to_string(e) + " has no real sound speed" + format(" (mu = %.3f)", mu) +
+                 ": outside the equation of state's range";
+      return -1.0;
+    }
     elems_.sound_speed[e] = c;
     const double dt_e = element_time_step(viscosity_, length, c, trace);
     if (failure && dt_e < erosion_dt_) {
       // An element crushed so far that its own step would stall the run leaves the mesh as a
       // particle (LS-DYNA's TSMIN erosion; issue 6), counted with the distortion conversions.
-      failed_.push_back(e);
-      failed_mode_.push_back(FailureMode::none);
+      if (failed_.empty() || failed_.back() != e) {  // not already failing by a criterion this step
+        failed_.push_back(e);
+        failed_mode_.push_back(FailureMode::none);
+        ++result_.converted_small_step;
+      }
       continue;
     }
     dt_min = std::min(dt_min, dt_e);
@@ -677,7 +699,13 @@ bool Simulation::step() {
   // Penalty contact stores energy while nodes overlap; net work *done by* contact (negative
   // absorbed energy) beyond the limit means contact is creating energy: unstable, not physics.
   if (-contact_work_ * kTwoPi > sp.energy_error_limit * (energy0_ > 0 ? energy0_ : 1.0)) {
-    fail(format("contact created energy (%.3g of the initial energy): unstable contact", -contact_work_ * kTwoPi / energy0_));
+    // Say which setting to change: a spring k = s m*/dt^2 rings at omega dt = sqrt(s); with the
+    // elements' own omega dt = 2 cfl_safety the explicit bound (omega dt)^2 <= 4 leaves s < 4 - 4 f^2.
+    fail(format("contact created energy (%.3g of the initial energy): unstable contact (solver.contact_penalty %.3g, "
+                "particle_penalty %.3g",
+                -contact_work_ * kTwoPi / energy0_, sp.contact_penalty, sp.particle_penalty) +
+         format("; with cfl_safety %.2g a penalty is stable only below about %.2g)", sp.cfl_safety,
+                4.0 - 4.0 * sp.cfl_safety * sp.cfl_safety));
     return false;
   }
   if (err > sp.energy_error_limit) {

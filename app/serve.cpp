@@ -1,0 +1,158 @@
+// `hvi serve`: the store, the workers and the HTTP server, wired together; the work is theirs.
+#include "serve.hpp"
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <ctime>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "cli_options.hpp"
+#include "http_api.hpp"
+#include "http_server.hpp"
+#include "run_store.hpp"
+#include "server_lock.hpp"
+#include "work_scheduler.hpp"
+
+namespace hvi::cli {
+
+const char* const serve_help =
+    "serve: the HTTP service (docs/http-api.md) on the store (--db, default hvi.db): submit campaigns\n"
+    "and runs (queued in the store, resumed after a restart), watch them, fetch BLE curves as JSON, and\n"
+    "a page at / with the plots. Listens on --host (default 127.0.0.1, this machine only) and --port\n"
+    "(default 8080; 0 picks a free one), and prints the address on stdout. --workers N (default 2)\n"
+    "items run at once, each campaign on cores/N solver threads. --token T: POST and DELETE need\n"
+    "'Authorization: Bearer T'. One server per store file. SIGINT/SIGTERM stop it; running work\n"
+    "resumes on the next start.\n";
+
+namespace {
+
+constexpr int exit_ok = 0, exit_failed = 1, exit_bad_input = 2;
+
+struct ServeArgs {
+  std::string db = "hvi.db";
+  std::string host = "127.0.0.1";
+  int port = 8080;
+  int workers = 2;
+  std::string token;
+};
+
+ServeArgs parse_serve_args(const std::vector<std::string>& args) {
+  ServeArgs parsed;
+  OptionCursor o(args, "serve");
+  while (o.next()) {
+    if (o.is("--db")) {
+      parsed.db = o.value();
+      if (parsed.db.empty()) throw ConfigError("--db", "must not be empty");
+    } else if (o.is("--host")) {
+      parsed.host = o.value();
+      if (parsed.host.empty()) throw ConfigError("--host", "must not be empty");
+    } else if (o.is("--port")) {
+      const std::string text = o.value();
+      std::size_t used = 0;
+      long port = -1;
+      try { port = std::stol(text, &used); } catch (const std::exception&) { used = 0; }
+      if (used != text.size() || port < 0 || port > 65535)
+        throw ConfigError("--port", "must be an integer in [0, 65535] (got " + text + ")");
+      parsed.port = static_cast<int>(port);
+    } else if (o.is("--workers")) {
+      parsed.workers = o.positive_int(64);
+    } else if (o.is("--token")) {
+      parsed.token = o.value();
+      if (parsed.token.empty()) throw ConfigError("--token", "must not be empty");
+    } else if (o.is_option()) {
+      o.unknown();
+    } else {
+      throw ConfigError(o.arg(), "unexpected argument");
+    }
+  }
+  return parsed;
+}
+
+// Log lines on stderr, whole lines from any thread, stamped in UTC.
+void log_line(const std::string& line) {
+  static std::mutex mutex;
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  std::lock_guard lock(mutex);
+  std::cerr << stamp << " " << line << std::endl;
+}
+
+bool is_loopback(const std::string& host) {
+  return host == "127.0.0.1" || host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
+
+}  // namespace
+
+int command_serve(const std::vector<std::string>& args) {
+  ServeArgs parsed;
+  try {
+    parsed = parse_serve_args(args);
+  } catch (const ConfigError& e) {
+    std::cerr << "hvi: error: " << e.what() << "\n";
+    return exit_bad_input;
+  }
+
+  // SIGINT and SIGTERM are taken by one thread with sigwait, so they must be blocked before any
+  // other thread starts (threads inherit the mask); a client that hangs up must not kill us.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  try {
+    server::ServerLock lock(parsed.db);
+    RunStore api_store(parsed.db);
+    const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    server::SchedulerOptions scheduling;
+    scheduling.db_path = parsed.db;
+    scheduling.workers = parsed.workers;
+    scheduling.jobs_per_item = std::max(1, cores / parsed.workers);
+    scheduling.log = log_line;
+    server::WorkScheduler scheduler(scheduling);
+    server::HttpApi api(api_store, scheduler, server::ApiOptions{parsed.token});
+    server::ListenOptions listening;
+    listening.host = parsed.host;
+    listening.port = parsed.port;
+    listening.access_log = log_line;
+    server::HttpServer http(api, listening);
+    const int port = http.bind();
+
+    // The first signal stops the server cleanly (solves stop within a cycle); a second one, while
+    // it is stopping, ends the process at once (what it was running resumes on the next start).
+    std::thread([&http, stop_signals] {
+      int signal_number = 0;
+      sigwait(&stop_signals, &signal_number);
+      log_line(std::string("stopping (") + (signal_number == SIGINT ? "SIGINT" : "SIGTERM") + "; again to quit at once)");
+      http.stop();
+      sigwait(&stop_signals, &signal_number);
+      log_line("quitting at once");
+      std::_Exit(exit_failed);
+    }).detach();
+
+    scheduler.start();
+    if (!is_loopback(parsed.host) && parsed.token.empty())
+      log_line("warning: serving " + parsed.host + " without --token: anyone who reaches it can submit and cancel");
+    std::cout << "hvi serve: listening on http://" << parsed.host << ":" << port << " (store " << parsed.db << ", "
+              << scheduler.workers() << " workers x " << scheduling.jobs_per_item << " solver threads)" << std::endl;
+    http.listen();
+    scheduler.stop();
+    log_line("stopped; unfinished work resumes on the next start");
+    return exit_ok;
+  } catch (const std::exception& e) {
+    std::cerr << "hvi: error: " << e.what() << "\n";
+    return exit_failed;
+  }
+}
+
+}  // namespace hvi::cli

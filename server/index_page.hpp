@@ -1,0 +1,27 @@
+#pragma once
+// The page at / for a browser (SPEC §7): the stored campaigns as a table, and one campaign's BLE
+// plot — simulated brackets and runs beside the empirical curve, the same SVG `hvi ble --svg`
+// writes — with its per-velocity table. Rendered on the server, so it shows without scripts; it
+// reloads itself while the campaign shown is still queued or running.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "run_store.hpp"
+
+namespace hvi::server {
+
+struct IndexPage {
+  std::vector<Campaign> campaigns;
+  nlohmann::json ble;  // the shown campaign's `hvi ble --json` document; null: none shown
+  std::string plot_svg;  // ble_plot_svg(ble)
+  std::string notice;    // a line above the table (e.g. "no campaign 12"); "" for none
+};
+
+std::string render_index_page(const IndexPage& page);
+
+// Text safe inside HTML elements and attribute values.
+std::string html_escape(const std::string& text);
+
+}  // namespace hvi::server

@@ -1,0 +1,86 @@
+#include "status_documents.hpp"
+
+#include <algorithm>
+#include <map>
+
+#include "campaign_runner.hpp"
+
+namespace hvi::server {
+
+using nlohmann::json;
+
+json campaign_summary(const Campaign& c) {
+  json line = {{"id", c.id}, {"name", c.name}, {"state", to_string(c.state)},
+               {"velocities_km_s", c.spec.value("velocities_km_s", json::array())},
+               {"created_at", c.created_at}, {"updated_at", c.updated_at}};
+  if (!c.error.empty()) line["error"] = c.error;
+  return line;
+}
+
+std::optional<json> campaign_status(RunStore& store, std::int64_t campaign_id) {
+  const std::optional<Campaign> campaign = store.get_campaign(campaign_id);
+  if (!campaign) return std::nullopt;
+  // The BLE document already joins velocities and their runs; the status reshapes it for progress.
+  const json ble = ble_document(store, campaign_id);
+  json status = campaign_summary(*campaign);
+  status["shield"] = ble.value("shield", "");
+  status["diameter_bracket_mm"] = campaign->spec.value("diameter_bracket_mm", json());
+  status["tolerance_mm"] = campaign->spec.value("tolerance_mm", json());
+
+  std::map<double, const json*> started;
+  for (const json& v : ble["velocities"]) started[v["velocity_km_s"].get<double>()] = &v;
+  std::vector<double> velocities = campaign->spec.value("velocities_km_s", std::vector<double>{});
+  for (const auto& [v, row] : started)
+    if (std::find(velocities.begin(), velocities.end(), v) == velocities.end()) velocities.push_back(v);
+  std::sort(velocities.begin(), velocities.end());
+
+  json rows = json::array(), errors = json::array();
+  if (!campaign->error.empty()) errors.push_back({{"error", campaign->error}});
+  int done = 0, running = 0, runs = 0;
+  for (const double v : velocities) {
+    const auto found = started.find(v);
+    json row = {{"velocity_km_s", v}, {"state", "queued"}, {"runs", 0}, {"d_c_mm", nullptr},
+                {"d_no_fail_mm", nullptr}, {"d_fail_mm", nullptr}, {"anomalies", json::array()},
+                {"steps", json::array()}};
+    if (found != started.end()) {
+      const json& b = *found->second;
+      for (const char* key : {"state", "runs", "d_c_mm", "d_no_fail_mm", "d_fail_mm", "anomalies"}) row[key] = b[key];
+      row["steps"] = b.value("evaluations", json::array());
+      for (const json& step : row["steps"])
+        if (step.value("status", "") != "ok")
+          errors.push_back({{"velocity_km_s", v}, {"sequence", step["sequence"]}, {"diameter_mm", step["diameter_mm"]},
+                            {"run_id", step["run_id"]}, {"error", step.value("error", "run in error")}});
+    }
+    done += row["state"] == "done";
+    running += row["state"] == "running";
+    runs += static_cast<int>(row["steps"].size());
+    rows.push_back(std::move(row));
+  }
+  status["progress"] = {{"velocities_total", velocities.size()}, {"velocities_done", done},
+                        {"velocities_running", running}, {"runs", runs}};
+  status["velocities"] = std::move(rows);
+  status["errors"] = std::move(errors);
+  return status;
+}
+
+std::optional<json> run_status(RunStore& store, std::int64_t request_id) {
+  const std::optional<RunRequest> request = store.get_run_request(request_id);
+  if (!request) return std::nullopt;
+  json doc = json::object();
+  if (request->run_id) {
+    if (const std::optional<StoredRun> run = store.get_run(*request->run_id)) {
+      if (run->result.is_object()) doc = run->result;
+      doc["run_id"] = run->id;
+      doc["stored_at"] = run->created_at;
+    }
+  }
+  doc["id"] = request->id;
+  doc["state"] = to_string(request->state);
+  doc["input_hash"] = request->input_hash;
+  doc["submitted_at"] = request->created_at;
+  doc["updated_at"] = request->updated_at;
+  if (!request->error.empty()) doc["error"] = request->error;
+  return doc;
+}
+
+}  // namespace hvi::server

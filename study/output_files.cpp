@@ -1,0 +1,46 @@
+#include "output_files.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+namespace hvi::study {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+void write_atomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+json finite_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+json value_or_null(const std::optional<double>& x) { return x && std::isfinite(*x) ? json(*x) : json(nullptr); }
+json value_or_null(const std::optional<bool>& b) { return b ? json(*b) : json(nullptr); }
+
+std::optional<double> json_number(const json& value) {
+  if (!value.is_number()) return std::nullopt;
+  const double x = value.get<double>();
+  return std::isfinite(x) ? std::optional<double>(x) : std::nullopt;
+}
+
+std::optional<double> json_number(const json& object, const std::string& key) {
+  if (!object.is_object() || !object.contains(key)) return std::nullopt;
+  return json_number(object[key]);
+}
+
+bool all_numbers_finite(const json& document) {
+  if (document.is_number_float()) return std::isfinite(document.get<double>());
+  if (document.is_structured()) {
+    for (const json& child : document)
+      if (!all_numbers_finite(child)) return false;
+  }
+  return true;
+}
+
+}  // namespace hvi::study

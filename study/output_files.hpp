@@ -1,0 +1,29 @@
+#pragma once
+// Writing result files: atomically (a reader never sees half a file), and JSON values that are
+// null where a number is absent or not finite (JSON has no NaN; a consumer must never mistake one
+// for a measurement).
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace hvi::study {
+
+// tmp + rename. Throws std::runtime_error when the file cannot be written.
+void write_atomically(const std::filesystem::path& path, const std::string& text);
+
+nlohmann::json finite_or_null(double x);
+nlohmann::json value_or_null(const std::optional<double>& x);
+nlohmann::json value_or_null(const std::optional<bool>& b);
+
+// Reading numbers back from result documents: the value when it is a finite number, else nullopt
+// (null, absent, or not a number).
+std::optional<double> json_number(const nlohmann::json& value);
+std::optional<double> json_number(const nlohmann::json& object, const std::string& key);
+
+// True when every number anywhere in the document is finite (nlohmann stores a NaN as a float
+// and would print it as null: the check is on the values, before printing).
+bool all_numbers_finite(const nlohmann::json& document);
+
+}  // namespace hvi::study
