@@ -286,3 +286,26 @@ TEST(CampaignCli, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
   EXPECT_EQ(run_hvi({"ble", "--db", (dir / "none.db").string()}, dir / "c.log"), 2);
   EXPECT_FALSE(fs::exists(dir / "none.db"));
 }
+
+// `hvi validate whipple` cut short to its first shot: the table and the JSON agree with each other
+// and with the shot file (the full 99-shot comparison is a command, not a test: see the README).
+TEST(CampaignCli, ValidateWhippleCutShortScoresItsShot) {
+  const fs::path dir = scratch("validate_whipple");
+  ASSERT_EQ(run_hvi({"validate", "whipple", "--limit", "1", "--jobs", "1", "--out", dir.string(), "--json"}, dir / "v.json"), 0);
+  const json doc = json::parse(std::ifstream(dir / "v.json"));
+  ASSERT_EQ(doc["shots"].size(), 1u);
+  const json& shot = doc["shots"][0];
+  // The first row of reference/whipple_experiments_dev.csv: AFML-TR-67-324 shot 2040, NP.
+  EXPECT_EQ(shot["shot"], "2040");
+  EXPECT_EQ(shot["experiment"], "NP");
+  EXPECT_NEAR(shot["velocity_km_s"].get<double>(), 7.33, 1e-12);
+  EXPECT_NEAR(shot["wall_mm"].get<double>(), 5.72, 1e-9);
+  EXPECT_EQ(shot["status"], "ok");
+  const std::set<std::string> outcomes = {"perforation", "spall", "no_failure"};
+  EXPECT_TRUE(outcomes.count(shot["outcome"].get<std::string>())) << shot.dump();
+  EXPECT_EQ(shot["ours"], shot["outcome"] == "perforation" ? "P" : "NP");
+  EXPECT_EQ(doc["scored"], 1);
+  EXPECT_EQ(doc["ours_right"].get<int>(), shot["ours"] == shot["experiment"] ? 1 : 0);
+  EXPECT_EQ(doc["equation_right"], 1);  // the handbook holds this shot (NP) too
+  EXPECT_TRUE(fs::exists(dir / "whipple.md"));
+}
