@@ -148,7 +148,7 @@ std::string OutcomeMonitor::check(const Simulation& sim) {
       for (int n : elems.nodes[e]) { r += 0.25 * nodes.r[n]; z += 0.25 * nodes.z[n]; vz += 0.25 * nodes.vz[n]; }
       consider(r, z, vz, elems.mass[e]);
     }
-    if (ev.count > 0 && ev.mass_g >= scene.classify.min_spall_mass_fraction * projectile_mass_g_) {
+    if (ev.count >= scene.classify.min_spall_pieces && ev.mass_g >= scene.classify.min_spall_mass_fraction * projectile_mass_g_) {
       ev.criterion = "wall material detached from its rear face, moving away";
       ev.material = scene.parts[wall_].name;
       ev.time_us = t_us;

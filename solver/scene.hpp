@@ -84,6 +84,7 @@ struct ClassifySpec {
   // material counts as spall once its mass reaches this fraction of the projectile's.
   double min_hole_radius_elements = 2.0;
   double min_spall_mass_fraction = 0.01;
+  int min_spall_pieces = 2;  // detached spall is at least this many elements' material (one is below resolution)
   bool spall_needs_fracture = true;  // spall particles must come from fractured elements, not distortion
 };
 

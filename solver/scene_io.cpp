@@ -312,6 +312,7 @@ Scene scene_from_json(const json& root, const std::string& default_name) {
         c.number("min_hole_radius_elements", scene.classify.min_hole_radius_elements, ge_le(0, 100));
     scene.classify.min_spall_mass_fraction =
         c.number("min_spall_mass_fraction", scene.classify.min_spall_mass_fraction, ge_le(0, 1));
+    scene.classify.min_spall_pieces = static_cast<int>(c.integer("min_spall_pieces", scene.classify.min_spall_pieces, 1, 1000));
     scene.classify.spall_needs_fracture = c.boolean("spall_needs_fracture", scene.classify.spall_needs_fracture);
     c.finish();
   }

@@ -165,13 +165,34 @@ TEST_F(Classification, DetachedCrumbBelowTheMassThresholdIsNotSpall) {
   double projectile_g = 0;
   for (int e = 0; e < sim_->elements().size(); ++e)
     if (sim_->elements().part[e] == projectile_) projectile_g += 2.0 * M_PI * sim_->elements().mass[e] * 1e3;
-  // One fractured particle, its mass cut to half the threshold; the others stay where they converted.
+  // The scab's two particles fractured and flying off, their masses together half the threshold,
+  // then one and a half times it.
+  ASSERT_GE(p.size() - before, 2);
+  for (int i = before; i < before + 2; ++i) {
+    p.mode[i] = FailureMode::cockcroft_latham;
+    p.z[i] = rear_ - 2.0 * h_;
+    p.vz[i] = -200.0;
+    p.mass[i] = 0.25 * 0.01 * projectile_g / (2.0 * M_PI * 1e3);
+  }
+  EXPECT_EQ(judge(*sim_).outcome, "no_failure");
+  for (int i = before; i < before + 2; ++i) p.mass[i] = 0.75 * 0.01 * projectile_g / (2.0 * M_PI * 1e3);
+  EXPECT_EQ(judge(*sim_).outcome, "spall");
+}
+
+// One detached element's worth, however heavy, is below the resolution of two pieces.
+TEST_F(Classification, SingleDetachedPieceIsNotSpall) {
+  const std::vector<int> scab =
+      elements_where(*sim_, target_, [&](Centroid c) { return c.r > 2.0 * mm && c.r < 3.0 * mm && c.z < rear_ + h_; });
+  const int before = sim_->particles().size();
+  sim_->convert_elements(scab);
+  ParticleStore& p = sim_->particles_for_test();
   p.mode[before] = FailureMode::cockcroft_latham;
   p.z[before] = rear_ - 2.0 * h_;
   p.vz[before] = -200.0;
-  p.mass[before] = 0.5 * 0.01 * projectile_g / (2.0 * M_PI * 1e3);
   EXPECT_EQ(judge(*sim_).outcome, "no_failure");
-  p.mass[before] = 1.5 * 0.01 * projectile_g / (2.0 * M_PI * 1e3);
+  p.mode[before + 1] = FailureMode::cockcroft_latham;
+  p.z[before + 1] = rear_ - 2.0 * h_;
+  p.vz[before + 1] = -200.0;
   EXPECT_EQ(judge(*sim_).outcome, "spall");
 }
 
