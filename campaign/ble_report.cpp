@@ -56,12 +56,13 @@ std::string ble_table(const json& doc) {
                                 number_or_dash(v.value("d_fail_mm", json())) + "]";
     std::string notes = v.value("state", "");
     for (const json& a : v.value("anomalies", json::array())) notes += "; " + a.value("kind", "") + ": " + a.value("message", "");
-    std::snprintf(line, sizeof line, "%8.2f  %9s  %21s  %9s  %7s  %4d  %8.1f  %8.1e  %s\n", v.value("velocity_km_s", 0.0),
+    // The fixed columns fit the buffer; the notes (anomaly messages) can be long and go after it.
+    std::snprintf(line, sizeof line, "%8.2f  %9s  %21s  %9s  %7s  %4d  %8.1f  %8.1e  ", v.value("velocity_km_s", 0.0),
                   number_or_dash(v.value("d_c_mm", json())).c_str(), bracket.c_str(),
                   number_or_dash(v.value("empirical_d_c_mm", json())).c_str(),
                   number_or_dash(v.value("d_c_vs_empirical_pct", json()), "%+.1f").c_str(), v.value("runs", 0),
-                  v.value("wall_s", 0.0), v.value("max_energy_error", 0.0), notes.c_str());
-    out << line;
+                  v.value("wall_s", 0.0), v.value("max_energy_error", 0.0));
+    out << line << notes << "\n";
   }
   std::snprintf(line, sizeof line, "\n%d runs, %.1f s of solver wall time\n", doc.value("runs", 0), doc.value("run_wall_s", 0.0));
   out << line;
