@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "xml_escape.hpp"
+
 namespace hvi {
 namespace {
 
@@ -15,20 +17,6 @@ std::string number_or_dash(const json& x, const char* fmt = "%.3f") {
   char text[32];
   std::snprintf(text, sizeof text, fmt, x.get<double>());
   return text;
-}
-
-std::string escape_xml(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
 }
 
 // A round axis top: 1, 2 or 5 times a power of ten at or above x.
@@ -93,10 +81,10 @@ std::string ble_plot_svg(const json& doc) {
   s.precision(2);
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
     << "\" viewBox=\"0 0 " << width << " " << height << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
-  s << "<title>Ballistic limit: " << escape_xml(doc.value("name", "")) << "</title>\n";
+  s << "<title>Ballistic limit: " << xml_escape(doc.value("name", "")) << "</title>\n";
   s << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  s << "<text x=\"" << left << "\" y=\"22\" font-size=\"15\">Ballistic limit curve: " << escape_xml(doc.value("name", ""))
-    << " (campaign " << doc.value("campaign_id", 0) << ", " << escape_xml(doc.value("state", "")) << ")</text>\n";
+  s << "<text x=\"" << left << "\" y=\"22\" font-size=\"15\">Ballistic limit curve: " << xml_escape(doc.value("name", ""))
+    << " (campaign " << doc.value("campaign_id", 0) << ", " << xml_escape(doc.value("state", "")) << ")</text>\n";
   // Axes and grid.
   s << "<g stroke=\"#ccc\" stroke-width=\"1\">\n";
   for (int i = 0; i <= static_cast<int>(v_max); ++i)

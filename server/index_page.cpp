@@ -17,7 +17,7 @@ std::string number(const json& value, const char* format = "%.3f") {
   return text;
 }
 
-std::string text_of(const json& value) { return value.is_string() ? html_escape(value.get<std::string>()) : ""; }
+std::string text_of(const json& value) { return value.is_string() ? xml_escape(value.get<std::string>()) : ""; }
 
 constexpr const char* style = R"css(
 body { font-family: sans-serif; margin: 1.5em; color: #222; }
@@ -43,10 +43,10 @@ std::string campaign_table(const IndexPage& page) {
     const std::string state = to_string(c.state);
     out += std::string("<tr") + (c.id == shown ? " class=\"selected\"" : "") + ">";
     out += "<td><a href=\"/?campaign=" + id + "\">" + id + "</a></td>";
-    out += "<td class=\"text\"><a href=\"/?campaign=" + id + "\">" + html_escape(c.name) + "</a></td>";
-    out += "<td class=\"text state-" + state + "\">" + state + (c.error.empty() ? "" : ": " + html_escape(c.error)) + "</td>";
+    out += "<td class=\"text\"><a href=\"/?campaign=" + id + "\">" + xml_escape(c.name) + "</a></td>";
+    out += "<td class=\"text state-" + state + "\">" + state + (c.error.empty() ? "" : ": " + xml_escape(c.error)) + "</td>";
     out += "<td>" + std::to_string(c.spec.value("velocities_km_s", json::array()).size()) + "</td>";
-    out += "<td class=\"text\">" + html_escape(c.created_at) + "</td><td class=\"text\">" + html_escape(c.updated_at) + "</td></tr>\n";
+    out += "<td class=\"text\">" + xml_escape(c.created_at) + "</td><td class=\"text\">" + xml_escape(c.updated_at) + "</td></tr>\n";
   }
   return out + "</table>\n";
 }
@@ -71,22 +71,6 @@ std::string velocity_table(const json& ble) {
 
 }  // namespace
 
-std::string html_escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 std::string render_index_page(const IndexPage& page) {
   const bool showing = page.ble.is_object();
   const std::string state = showing ? page.ble.value("state", "") : "";
@@ -95,11 +79,11 @@ std::string render_index_page(const IndexPage& page) {
     out += "<meta http-equiv=\"refresh\" content=\"" + std::to_string(refresh_s) + "\">\n";
   out += "<title>hvi: ballistic limit campaigns</title>\n<style>" + std::string(style) + "</style>\n</head>\n<body>\n";
   out += "<h1>Ballistic limit campaigns</h1>\n";
-  if (!page.notice.empty()) out += "<p class=\"notice\">" + html_escape(page.notice) + "</p>\n";
+  if (!page.notice.empty()) out += "<p class=\"notice\">" + xml_escape(page.notice) + "</p>\n";
   out += campaign_table(page);
   if (showing) {
     const std::string id = std::to_string(page.ble.value("campaign_id", 0LL));
-    out += "<h2>Campaign " + id + ": " + text_of(page.ble.value("name", json())) + " (" + html_escape(state) + ")</h2>\n";
+    out += "<h2>Campaign " + id + ": " + text_of(page.ble.value("name", json())) + " (" + xml_escape(state) + ")</h2>\n";
     out += "<p>Shield " + text_of(page.ble.value("shield", json())) + "; empirical curve: " +
            text_of(page.ble.value("empirical_curve", json())) + ". JSON: <a href=\"/api/campaigns/" + id +
            "/ble\">/api/campaigns/" + id + "/ble</a>, progress: <a href=\"/api/campaigns/" + id + "\">/api/campaigns/" +

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "run_store.hpp"
+#include "xml_escape.hpp"
 
 namespace hvi::server {
 
@@ -21,7 +22,5 @@ struct IndexPage {
 
 std::string render_index_page(const IndexPage& page);
 
-// Text safe inside HTML elements and attribute values.
-std::string html_escape(const std::string& text);
 
 }  // namespace hvi::server

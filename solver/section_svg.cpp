@@ -17,6 +17,8 @@
 #include <string_view>
 #include <vector>
 
+#include "xml_escape.hpp"
+
 namespace hvi {
 namespace {
 
@@ -57,29 +59,6 @@ std::string hex(Rgb c, double shade = 1.0) {
   std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(c.r * shade),
                 static_cast<int>(c.g * shade), static_cast<int>(c.b * shade));
   return buf;
-}
-
-std::string xml_escape(std::string_view text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 // Fixed-point text of a finite value with at most `decimals` decimals, trailing zeros dropped:

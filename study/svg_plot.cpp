@@ -186,20 +186,6 @@ std::string document(double width, double height, const std::string& title, cons
 
 }  // namespace
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 std::string render_line_charts(const std::vector<LineChart>& charts, int columns, const std::string& title) {
   columns = std::max(1, std::min<int>(columns, static_cast<int>(std::max<std::size_t>(charts.size(), 1))));
   const int rows = static_cast<int>((charts.size() + columns - 1) / columns);

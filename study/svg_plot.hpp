@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "xml_escape.hpp"
+
 namespace hvi::study {
 
 struct Series {
@@ -41,7 +43,7 @@ struct BarChart {
 std::string render_line_charts(const std::vector<LineChart>& charts, int columns, const std::string& title);
 std::string render_bar_charts(const std::vector<BarChart>& charts, const std::string& title);
 
-// Escapes & < > " for SVG/HTML text.
-std::string xml_escape(const std::string& text);
+// xml_escape (solver/xml_escape.hpp) for text in the charts.
+using hvi::xml_escape;
 
 }  // namespace hvi::study
