@@ -80,9 +80,10 @@ struct ClassifySpec {
   double check_interval = 0.25e-6;
   double settled_fraction = 0.02;  // wall settled: its kinetic energy below this fraction of its peak
   // Resolution thresholds (docs/measurements.md): a hole counts once its radius spans this many
-  // elements (a single ring of axis elements lost is below what the mesh resolves), and detached
+  // elements (the rings nearest the axis, whose volume vanishes with r, erode into a channel the
+  // mesh does not resolve), and detached
   // material counts as spall once its mass reaches this fraction of the projectile's.
-  double min_hole_radius_elements = 2.0;
+  double min_hole_radius_elements = 4.0;
   double min_spall_mass_fraction = 0.01;
   int min_spall_pieces = 2;  // detached spall is at least this many elements' material (one is below resolution)
   bool spall_needs_fracture = true;  // spall particles must come from fractured elements, not distortion

@@ -81,23 +81,23 @@ TEST_F(Classification, IntactPlateHolds) {
 
 // A through-thickness hole on the axis is perforation even before anything has passed it.
 TEST_F(Classification, HoleThroughTheThicknessIsPerforation) {
-  sim_->convert_elements(elements_where(*sim_, target_, [](Centroid c) { return c.r < 1.5 * mm; }));
+  sim_->convert_elements(elements_where(*sim_, target_, [](Centroid c) { return c.r < 2.5 * mm; }));
   const Judged j = judge(*sim_);
   EXPECT_EQ(j.outcome, "perforation");
   ASSERT_TRUE(j.evidence.has_value());
   EXPECT_EQ(j.evidence->criterion, "hole through the wall's thickness");
-  // The hole's edge is the first element column beyond r = 1.5 mm: 1.5 to 1.5 + h.
-  EXPECT_GE(j.evidence->hole_diameter_mm, 3.0 - 1e-9);
-  EXPECT_LE(j.evidence->hole_diameter_mm, 2.0 * (1.5 + h_ / mm) + 1e-9);
+  // The hole's edge is the first element column beyond r = 2.5 mm: 2.5 to 2.5 + h.
+  EXPECT_GE(j.evidence->hole_diameter_mm, 5.0 - 1e-9);
+  EXPECT_LE(j.evidence->hole_diameter_mm, 2.0 * (2.5 + h_ / mm) + 1e-9);
 }
 
-// A hole one element wide (the axis ring lost) is below the resolution threshold of two elements.
-TEST_F(Classification, HoleNarrowerThanTwoElementsIsNotResolved) {
+// A channel of a few axis rings is below the resolution threshold of four elements of radius.
+TEST_F(Classification, HoleNarrowerThanFourElementsIsNotResolved) {
   sim_->convert_elements(elements_where(*sim_, target_, [&](Centroid c) { return c.r < 1.0 * h_; }));
   EXPECT_EQ(judge(*sim_).outcome, "no_failure");
-  sim_->convert_elements(elements_where(*sim_, target_, [&](Centroid c) { return c.r < 2.0 * h_; }));
-  EXPECT_EQ(judge(*sim_).outcome, "no_failure");  // radius exactly 2 h: not yet beyond it
-  sim_->convert_elements(elements_where(*sim_, target_, [&](Centroid c) { return c.r < 3.0 * h_; }));
+  sim_->convert_elements(elements_where(*sim_, target_, [&](Centroid c) { return c.r < 4.0 * h_; }));
+  EXPECT_EQ(judge(*sim_).outcome, "no_failure");  // radius exactly 4 h: not yet beyond it
+  sim_->convert_elements(elements_where(*sim_, target_, [&](Centroid c) { return c.r < 5.0 * h_; }));
   EXPECT_EQ(judge(*sim_).outcome, "perforation");
 }
 
@@ -109,7 +109,7 @@ TEST_F(Classification, DeepCraterIsNotPerforation) {
 
 // Projectile material beyond the rear face inside the hole: it passed through.
 TEST_F(Classification, MaterialBehindAHoleIsPerforationWithItsMass) {
-  sim_->convert_elements(elements_where(*sim_, target_, [](Centroid c) { return c.r < 1.5 * mm; }));
+  sim_->convert_elements(elements_where(*sim_, target_, [](Centroid c) { return c.r < 2.5 * mm; }));
   const std::vector<int> piece = elements_where(*sim_, projectile_, [](Centroid) { return true; });
   ASSERT_FALSE(piece.empty());
   const int before = sim_->particles().size();
