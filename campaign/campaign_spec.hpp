@@ -26,7 +26,6 @@ struct CampaignSpec {
   // End-time rule: at least the time for material at this fraction of the impact speed to cross the
   // standoff plus the shield's own end time (a slow impact needs longer to reach the rear wall).
   double transit_speed_fraction = 0.5;
-  int jobs_hint = 0;  // not part of the document; filled by callers that want to record it
 
   // The campaign as stored: every default filled, the shield inlined. Its hash identifies the
   // campaign (the same document resumes the same campaign).
