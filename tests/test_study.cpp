@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_support.hpp"
 #include "convergence.hpp"
 #include "json_reader.hpp"
 #include "output_files.hpp"
@@ -30,41 +31,10 @@ namespace {
 
 const std::string piekutowski_1283 = std::string(HVI_SOURCE_DIR) + "/configs/scenes/piekutowski/4-1283.json";
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("hvi_test_study_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
-
-struct CommandResult {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// Runs `hvi <args>` through the shell, stdout and stderr to files in `dir`.
-CommandResult hvi_command(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string command = std::string("'") + HVI_BINARY + "' " + args + " >'" + out.string() + "' 2>'" +
-                              err.string() + "'";
-  const int raw = std::system(command.c_str());
-  CommandResult r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  return r;
-}
+using hvi::test::CommandResult;
+using hvi::test::TempDir;
+using hvi::test::hvi_command;
+using hvi::test::read_text;
 
 int count_lines(const std::string& text) {
   int n = 0;

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_support.hpp"
 #include "scene_io.hpp"
 #include "solver.hpp"
 
@@ -95,42 +96,10 @@ json shared_part(json scene) {
   return scene;
 }
 
-// A fresh directory per test, removed at the end.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("hvi_test_validate_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
-
-struct CommandResult {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// Runs `hvi <args>` through the shell, stdout and stderr to files in `dir`.
-CommandResult hvi_command(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string command = std::string("'") + HVI_BINARY + "' " + args + " >'" + out.string() + "' 2>'" +
-                              err.string() + "'";
-  const int raw = std::system(command.c_str());
-  CommandResult r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  return r;
-}
+using hvi::test::CommandResult;
+using hvi::test::TempDir;
+using hvi::test::hvi_command;
+using hvi::test::read_text;
 
 // ---- the scene files --------------------------------------------------------------------------
 
