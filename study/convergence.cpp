@@ -94,11 +94,10 @@ std::string status_text(const StudyRun& run) {
 ConvergenceSpec convergence_from_json(const json& document, const std::string& path) {
   ObjectReader r(document, "");
   ConvergenceSpec spec;
-  if (r.choice("study", {"convergence", "sweep", "critical_diameter"}) != "convergence")
-    throw ConfigError("study", "this document is not a convergence study (its \"study\" names the command to use)");
-  spec.name = r.string("name", fs::path(path).stem().string());
-  if (!is_plain_name(spec.name)) throw ConfigError("name", "must be 1-100 letters, digits, '.', '_', '-' (got \"" + spec.name + "\")");
-  spec.description = r.string("description", "");
+  const StudyHeader header = read_study_header(
+      r, "convergence", "a convergence study (its \"study\" names the command to use)", path);
+  spec.name = header.name;
+  spec.description = header.description;
   spec.scene_path = read_scene_path(r, path);
   spec.overrides = read_assignments(r, "set");
   if (r.has("sizes_mm")) {

@@ -26,17 +26,10 @@ using nlohmann::json;
 CriticalDiameterSpec critical_diameter_from_json(const json& document, const std::string& path) {
   ObjectReader r(document, "");
   CriticalDiameterSpec spec;
-  if (r.choice("study", {"convergence", "sweep", "critical_diameter"}) != "critical_diameter")
-    throw ConfigError("study", "this document is not a critical-diameter study");
-  spec.name = r.string("name", fs::path(path).stem().string());
-  if (!is_plain_name(spec.name)) throw ConfigError("name", "must be 1-100 letters, digits, '.', '_', '-' (got \"" + spec.name + "\")");
-  spec.description = r.string("description", "");
-  const std::string given = r.string("campaign");
-  fs::path campaign(given);
-  if (campaign.is_relative()) campaign = fs::path(path).parent_path() / campaign;
-  std::error_code ec;
-  if (!fs::is_regular_file(campaign, ec)) throw ConfigError("campaign", "no such campaign file " + campaign.string());
-  spec.campaign_path = campaign.lexically_normal().string();
+  const StudyHeader header = read_study_header(r, "critical_diameter", "a critical-diameter study", path);
+  spec.name = header.name;
+  spec.description = header.description;
+  spec.campaign_path = read_file_path(r, "campaign", "campaign", path);
   spec.overrides = read_assignments(r, "set");
   if (r.has("sizes_mm")) {
     spec.sizes_mm = r.numbers("sizes_mm", 0, gt_le(0, 50));

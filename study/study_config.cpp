@@ -26,13 +26,26 @@ std::vector<std::string> read_assignments(ObjectReader& reader, const std::strin
   return out;
 }
 
-std::string read_scene_path(ObjectReader& reader, const std::string& document_path) {
-  const std::string given = reader.string("scene");
+std::string read_file_path(ObjectReader& reader, const std::string& key, const std::string& what,
+                           const std::string& document_path) {
+  const std::string given = reader.string(key);
   fs::path path(given);
   if (path.is_relative()) path = fs::path(document_path).parent_path() / path;
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw ConfigError(reader.field("scene"), "no such scene file " + path.string());
+  if (!fs::is_regular_file(path, ec)) throw ConfigError(reader.field(key), "no such " + what + " file " + path.string());
   return path.lexically_normal().string();
+}
+
+StudyHeader read_study_header(ObjectReader& reader, const std::string& kind, const std::string& what,
+                              const std::string& document_path) {
+  if (reader.choice("study", {"convergence", "sweep", "critical_diameter"}) != kind)
+    throw ConfigError("study", "this document is not " + what);
+  StudyHeader header;
+  header.name = reader.string("name", fs::path(document_path).stem().string());
+  if (!is_plain_name(header.name))
+    throw ConfigError("name", "must be 1-100 letters, digits, '.', '_', '-' (got \"" + header.name + "\")");
+  header.description = reader.string("description", "");
+  return header;
 }
 
 }  // namespace hvi::study

@@ -70,11 +70,9 @@ StudyRun make_run(const std::string& id, const SweepSpec& spec, const std::vecto
 SweepSpec sweep_from_json(const json& document, const std::string& path) {
   ObjectReader r(document, "");
   SweepSpec spec;
-  if (r.choice("study", {"convergence", "sweep", "critical_diameter"}) != "sweep")
-    throw ConfigError("study", "this document is not a sweep (its \"study\" names the command to use)");
-  spec.name = r.string("name", fs::path(path).stem().string());
-  if (!is_plain_name(spec.name)) throw ConfigError("name", "must be 1-100 letters, digits, '.', '_', '-' (got \"" + spec.name + "\")");
-  spec.description = r.string("description", "");
+  const StudyHeader header = read_study_header(r, "sweep", "a sweep (its \"study\" names the command to use)", path);
+  spec.name = header.name;
+  spec.description = header.description;
   spec.scene_path = read_scene_path(r, path);
   spec.overrides = read_assignments(r, "set");
   spec.max_run_s = r.number("max_run_s", spec.max_run_s, gt_le(0, 86400));
