@@ -3,13 +3,13 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "campaign_commands.hpp"
 #include "config_error.hpp"
+#include "output_files.hpp"
 #include "run_result_json.hpp"
 #include "scene_io.hpp"
 #include "serve.hpp"
@@ -74,17 +74,6 @@ RunArgs parse_run_args(const std::vector<std::string>& args) {
   }
   if (parsed.scene_path.empty()) throw hvi::ConfigError("SCENE.json", "missing (hvi run SCENE.json ...)");
   return parsed;
-}
-
-// tmp + rename: a reader never sees a half-written summary.
-void write_json_atomically(const fs::path& path, const nlohmann::json& value) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << value.dump(2) << "\n";
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
 }
 
 std::string format_value(const std::optional<double>& x, const char* unit) {
@@ -155,7 +144,7 @@ int command_run(const std::vector<std::string>& args) {
 int run_and_report(const RunArgs& parsed, const hvi::Scene& scene, const nlohmann::json& resolved,
                    const fs::path& out_dir) {
   // The scene as run, overrides applied: the run can be repeated from its output directory.
-  write_json_atomically(out_dir / "scene.json", resolved);
+  hvi::study::write_atomically(out_dir / "scene.json", resolved.dump(2) + "\n");
 
   hvi::RunOptions options;
   if (scene.output.hdf5 || scene.output.pictures) options.output_dir = out_dir.string();
@@ -178,7 +167,7 @@ int run_and_report(const RunArgs& parsed, const hvi::Scene& scene, const nlohman
   }
 
   const nlohmann::json summary = hvi::to_json(result);
-  write_json_atomically(out_dir / "summary.json", summary);
+  hvi::study::write_atomically(out_dir / "summary.json", summary.dump(2) + "\n");
   if (parsed.json)
     std::cout << summary.dump(2) << std::endl;
   else

@@ -5,7 +5,6 @@
 #include "validate.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,11 +17,11 @@
 #include <optional>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "config_error.hpp"
 #include "output_files.hpp"
+#include "parallel_for.hpp"
 #include "piekutowski_reference.hpp"
 #include "run_result_json.hpp"
 #include "scene_io.hpp"
@@ -203,34 +202,26 @@ void run_shot(Shot& shot) {
   write_atomically(shot.out_dir / "summary.json", to_json(shot.result).dump(2) + "\n");
 }
 
-// A pool of `jobs` threads taking shots in order (hvi::run is thread-safe per call).
+// Every shot on `jobs` threads (study::parallel_for), progress as each ends; returns the wall time.
 double run_all(std::vector<Shot>& shots, int jobs) {
-  const auto start = Clock::now();
-  std::atomic<std::size_t> next{0};
   std::size_t done = 0;
   std::mutex report;
-  const auto worker = [&] {
-    for (std::size_t i = next++; i < shots.size(); i = next++) {
-      Shot& shot = shots[i];
-      try {
-        run_shot(shot);
-      } catch (const std::exception& e) {  // scene.json or summary.json could not be written
-        shot.result.status = "error";
-        shot.result.error = std::string("output: ") + e.what();
-      }
-      const std::lock_guard<std::mutex> lock(report);
-      ++done;
-      if (shot.result.status == "ok")
-        std::fprintf(stderr, "[%zu/%zu] %s done in %.1f s\n", done, shots.size(), shot.id.c_str(), shot.wall_s);
-      else
-        std::fprintf(stderr, "[%zu/%zu] %s error after %.1f s: %s\n", done, shots.size(), shot.id.c_str(),
-                     shot.wall_s, shot.result.error.c_str());
+  return study::parallel_for(shots.size(), jobs, [&](std::size_t i) {
+    Shot& shot = shots[i];
+    try {
+      run_shot(shot);
+    } catch (const std::exception& e) {  // scene.json or summary.json could not be written
+      shot.result.status = "error";
+      shot.result.error = std::string("output: ") + e.what();
     }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 0; k < jobs; ++k) pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
-  return std::chrono::duration<double>(Clock::now() - start).count();
+    const std::lock_guard<std::mutex> lock(report);
+    ++done;
+    if (shot.result.status == "ok")
+      std::fprintf(stderr, "[%zu/%zu] %s done in %.1f s\n", done, shots.size(), shot.id.c_str(), shot.wall_s);
+    else
+      std::fprintf(stderr, "[%zu/%zu] %s error after %.1f s: %s\n", done, shots.size(), shot.id.c_str(),
+                   shot.wall_s, shot.result.error.c_str());
+  });
 }
 
 // ---- comparison -------------------------------------------------------------------------------
@@ -549,8 +540,7 @@ int command_validate(const std::vector<std::string>& args) {
     return exit_bad_input;
   }
 
-  int jobs = parsed.jobs > 0 ? parsed.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  jobs = std::min<int>(jobs, static_cast<int>(shots.size()));
+  const int jobs = study::resolve_jobs(parsed.jobs, shots.size());
   std::fprintf(stderr, "validate %s: %zu shots on %d %s into %s\n", parsed.series.c_str(), shots.size(), jobs,
                jobs == 1 ? "thread" : "threads", parsed.out_dir.c_str());
   const double series_wall_s = run_all(shots, jobs);

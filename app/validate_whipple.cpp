@@ -5,22 +5,21 @@
 #include "validate_whipple.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <mutex>
-#include <thread>
 
 #include "campaign_runner.hpp"
 #include "cli_options.hpp"
 #include "json_reader.hpp"
 #include "output_files.hpp"
+#include "parallel_for.hpp"
 #include "material_io.hpp"
 #include "piekutowski_reference.hpp"
 #include "real_shots.hpp"
+#include "run_result_json.hpp"
 #include "scene_io.hpp"
 #include "solver.hpp"
 
@@ -88,44 +87,28 @@ int command_validate_whipple(const std::vector<std::string>& args) {
 
   std::unique_ptr<RunStore> store;
   if (!db.empty()) store = std::make_unique<RunStore>(db);
-  const auto t0 = std::chrono::steady_clock::now();
   std::vector<ShotResult> results(shots.size());
-  std::atomic<std::size_t> next{0};
   std::mutex err_mutex;
   int done = 0;
-  auto worker = [&] {
-    for (std::size_t i; (i = next++) < shots.size();) {
-      ShotResult& r = results[i];
-      r.shot = shots[i];
-      const json scene = real_shot_scene(base, shots[i]);
-      json doc;
-      if (store) {
-        const StoredRun run = run_or_reuse(*store, scene, {}, &r.reused);
-        doc = run.result;
-      } else {
-        RunResult rr = hvi::run(scene_from_json(scene, "shot"));
-        doc = {{"status", rr.status}, {"error", rr.error}, {"outcome", rr.outcome}, {"stop_reason", rr.stop_reason},
-               {"wall_s", rr.wall_s}, {"energy_error", rr.energy_error}};
-      }
-      r.status = doc.value("status", "error");
-      r.outcome = doc.value("outcome", "");
-      r.error = doc.value("error", "");
-      r.stop_reason = doc.value("stop_reason", "");
-      r.wall_s = doc.value("wall_s", 0.0);
-      r.energy_error = doc.value("energy_error", 0.0);
-      std::lock_guard lock(err_mutex);
-      std::fprintf(stderr, "shot %zu/%zu %s %s: V %.2f, t_b %.2f, S %.1f, t_w %.2f mm -> %s (exp %s, %.1f s%s)\n", ++done,
-                   shots.size(), r.shot.source.c_str(), r.shot.shot_id.c_str(), r.shot.velocity_km_s,
-                   r.shot.bumper_thickness_mm, r.shot.standoff_mm, r.shot.wall_thickness_mm,
-                   r.status == "ok" ? r.outcome.c_str() : ("error: " + r.error).c_str(), yes_no(r.shot.perforated),
-                   r.wall_s, r.reused ? ", stored" : "");
-    }
-  };
-  const int threads_n = std::max(1, jobs > 0 ? jobs : static_cast<int>(std::thread::hardware_concurrency()));
-  std::vector<std::thread> threads;
-  for (int i = 0; i < std::min<int>(threads_n, static_cast<int>(shots.size())); ++i) threads.emplace_back(worker);
-  for (std::thread& t : threads) t.join();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const int threads_n = study::resolve_jobs(jobs, shots.size());
+  const double wall = study::parallel_for(shots.size(), threads_n, [&](std::size_t i) {
+    ShotResult& r = results[i];
+    r.shot = shots[i];
+    const json scene = real_shot_scene(base, shots[i]);
+    const json doc = store ? run_or_reuse(*store, scene, {}, &r.reused).result : to_json(hvi::run(scene_from_json(scene, "shot")));
+    r.status = doc.value("status", "error");
+    r.outcome = doc.value("outcome", "");
+    r.error = doc.value("error", "");
+    r.stop_reason = doc.value("stop_reason", "");
+    r.wall_s = doc.value("wall_s", 0.0);
+    r.energy_error = doc.value("energy_error", 0.0);
+    std::lock_guard lock(err_mutex);
+    std::fprintf(stderr, "shot %zu/%zu %s %s: V %.2f, t_b %.2f, S %.1f, t_w %.2f mm -> %s (exp %s, %.1f s%s)\n", ++done,
+                 shots.size(), r.shot.source.c_str(), r.shot.shot_id.c_str(), r.shot.velocity_km_s,
+                 r.shot.bumper_thickness_mm, r.shot.standoff_mm, r.shot.wall_thickness_mm,
+                 r.status == "ok" ? r.outcome.c_str() : ("error: " + r.error).c_str(), yes_no(r.shot.perforated),
+                 r.wall_s, r.reused ? ", stored" : "");
+  });
 
   // Scores: a run in error is neither right nor wrong; it is counted apart.
   int ours_right = 0, ours_scored = 0, eq_right = 0, errors = 0;
