@@ -28,12 +28,15 @@ std::vector<double> default_velocities() {
 // resolved input (and so its hash) identical for the same request.
 double on_grid(double x, double grid) { return std::round(x / grid) * grid; }
 
-// A relative shield path is looked up from the working directory, then beside the campaign file.
-fs::path shield_path(const std::string& text, const std::string& base_dir) {
+// A shield named by path: looked up from the working directory, then beside the campaign file;
+// read, and named after its file when it has no name.
+json load_shield(const std::string& text, const std::string& base_dir) {
   fs::path path = text;
   if (path.is_relative() && !base_dir.empty() && !fs::exists(path)) path = fs::path(base_dir) / path;
   if (!fs::exists(path)) throw ConfigError("shield", "scene file not found: " + text);
-  return path;
+  json shield = load_json_file(path.string());
+  if (!shield.contains("name")) shield["name"] = fs::path(text).stem().string();
+  return shield;
 }
 
 }  // namespace
@@ -59,8 +62,7 @@ CampaignSpec campaign_from_json(const json& doc, const std::string& base_dir, co
 
   const json& shield = r.require("shield");
   if (shield.is_string()) {
-    spec.shield = load_json_file(shield_path(shield.get<std::string>(), base_dir).string());
-    if (!spec.shield.contains("name")) spec.shield["name"] = fs::path(shield.get<std::string>()).stem().string();
+    spec.shield = load_shield(shield.get<std::string>(), base_dir);
   } else if (shield.is_object()) {
     spec.shield = shield;
     if (!spec.shield.contains("name")) spec.shield["name"] = spec.name;
@@ -111,9 +113,7 @@ CampaignSpec load_campaign(const std::string& path, const std::vector<std::strin
     else apply_override(doc, assignment);
   }
   if (!shield_overrides.empty() && doc.is_object() && doc.contains("shield") && doc["shield"].is_string()) {
-    const std::string text = doc["shield"].get<std::string>();
-    doc["shield"] = load_json_file(shield_path(text, base_dir).string());
-    if (!doc["shield"].contains("name")) doc["shield"]["name"] = fs::path(text).stem().string();
+    doc["shield"] = load_shield(doc["shield"].get<std::string>(), base_dir);
   }
   for (const std::string& assignment : shield_overrides) apply_override(doc, assignment);
   return campaign_from_json(doc, base_dir, fs::path(path).stem().string());
