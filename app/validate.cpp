@@ -311,6 +311,55 @@ Table results_table(const std::vector<Shot>& shots, const std::vector<ShotVerdic
   return t;
 }
 
+// Where the projectile's axial momentum went (RunResult::momentum_budget): its loss, % of the
+// impact momentum, in all and by the kind of contact that took it. The residual velocity is
+// 100 minus the loss, so this is the residual-velocity error taken apart.
+struct MomentumLoss {
+  std::optional<double> total, solid_contact, particle_face, particle_particle;
+};
+
+MomentumLoss projectile_momentum_loss(const Shot& shot) {
+  MomentumLoss loss;
+  if (shot.result.status != "ok") return loss;
+  for (const PartMomentumBudget& b : shot.result.momentum_budget) {
+    if (b.part != "projectile" || b.initial == 0.0) continue;
+    // Impulses oppose the initial momentum: a loss is positive.
+    const double to_pct = -100.0 / b.initial;
+    loss.total = 100.0 - 100.0 * b.final / b.initial;
+    loss.solid_contact = to_pct * b.solid_contact;
+    loss.particle_face = to_pct * b.particle_face;
+    loss.particle_particle = to_pct * b.particle_particle;
+  }
+  return loss;
+}
+
+// The leading projectile material's velocity (Measurements::front_velocity_pct) beside the
+// experiment's residual: shown, never judged (the target is on the SPEC §4 centre of mass).
+std::optional<double> front_velocity(const Shot& shot) {
+  return shot.result.status == "ok" ? shot.result.measurements.front_velocity_pct : std::nullopt;
+}
+
+std::optional<double> front_error_pp(const Shot& shot, const ShotVerdict& verdict) {
+  const std::optional<double> front = front_velocity(shot), exp = verdict.residual.ref.exp;
+  return front && exp ? std::optional<double>(*front - *exp) : std::nullopt;
+}
+
+Table momentum_table(const std::vector<Shot>& shots, const std::vector<ShotVerdict>& verdicts) {
+  Table t;
+  t.header = {"shot", "t/D", "resid %", "exp", "loss %", "solid contact", "particle-face", "particle-particle",
+              "front %", "front - exp pp"};
+  for (std::size_t i = 0; i < shots.size(); ++i) {
+    const MomentumLoss loss = projectile_momentum_loss(shots[i]);
+    const ShotVerdict& v = verdicts[i];
+    t.rows.push_back({shots[i].id, format("%.3f", shots[i].t_over_d), format("%.1f", v.residual.ours),
+                      format("%.1f", v.residual.ref.exp), format("%.1f", loss.total),
+                      format("%.1f", loss.solid_contact), format("%.1f", loss.particle_face),
+                      format("%.1f", loss.particle_particle), format("%.1f", front_velocity(shots[i])),
+                      format("%+.1f", front_error_pp(shots[i], v))});
+  }
+  return t;
+}
+
 std::string beats_text(const Comparison& c) {
   if (!c.beats_best) return "n/a";
   return yes_no(c.beats_best) + " (" + yes_no(c.beats_lin) + ", " + yes_no(c.beats_nonlin) + ")";
@@ -451,6 +500,13 @@ json validation_json(const ValidateArgs& args, const fs::path& scenes, const fs:
     row["residual_velocity_pct"] = comparison_json(verdicts[i].residual, "error_pp");
     row["hole_diameter_mm"] = comparison_json(verdicts[i].hole, "error_pct");
     row["cloud_diameter_mm"] = comparison_json(verdicts[i].cloud, "error_pct");
+    const MomentumLoss loss = projectile_momentum_loss(shot);
+    row["projectile_momentum_loss_pct"] = {{"total", value_or_null(loss.total)},
+                                           {"solid_contact", value_or_null(loss.solid_contact)},
+                                           {"particle_face", value_or_null(loss.particle_face)},
+                                           {"particle_particle", value_or_null(loss.particle_particle)}};
+    row["front_velocity_pct"] = {{"ours", value_or_null(front_velocity(shot))},
+                                 {"minus_exp_residual_pp", value_or_null(front_error_pp(shot, verdicts[i]))}};
     row["converted_pct"] = value_or_null(ok ? r.measurements.converted_pct : std::nullopt);
     row["converted_by_temperature_pct"] =
         value_or_null(ok ? r.measurements.converted_by_temperature_pct : std::nullopt);
@@ -476,7 +532,8 @@ json validation_json(const ValidateArgs& args, const fs::path& scenes, const fs:
 }
 
 std::string validation_markdown(const ValidateArgs& args, const fs::path& reference_file, const Table& results,
-                                const Table& verdicts, const Summary& s, const std::string& errors) {
+                                const Table& verdicts, const Table& momentum, const Summary& s,
+                                const std::string& errors) {
   std::ostringstream md;
   md << "# Validation: Piekutowski target-thickness series\n\n"
      << "D = 9.53 mm AA6061-T6 sphere on AA6061-T6 plates (SPEC §3); reference: `" << reference_file.string()
@@ -505,6 +562,14 @@ std::string validation_markdown(const ValidateArgs& args, const fs::path& refere
      << verdicts.markdown() << "\n";
   std::istringstream lines(summary_lines(s));
   for (std::string line; std::getline(lines, line);) md << "- " << line << "\n";
+  md << "\n## The residual velocity taken apart\n\n"
+     << "loss % = the projectile's loss of axial momentum by tau3, % of the impact momentum (100 - resid), "
+        "and the share each kind of contact took (the run's `momentum_budget`; the three add up to the loss "
+        "to round-off). front % = mean axial velocity of the leading projectile material (ahead of the "
+        "cloud front that 98% of the projectile particle mass lies behind), % of impact, beside the "
+        "experiment's resid: shown, not judged; the target is on the SPEC §4 centre of mass "
+        "(docs/measurements.md).\n\n"
+     << momentum.markdown();
   return md.str();
 }
 
@@ -550,13 +615,14 @@ int command_validate(const std::vector<std::string>& args) {
   const Summary summary = summarize(shots, verdicts, series_wall_s, jobs);
   const Table results = results_table(shots, verdicts);
   const Table verdict = verdict_table(shots, verdicts);
+  const Table momentum = momentum_table(shots, verdicts);
   const std::string errors = error_lines(shots);
   const json report = validation_json(parsed, scenes, reference_file, shots, verdicts, summary);
 
   try {
     write_atomically(fs::path(parsed.out_dir) / "validation.json", report.dump(2) + "\n");
     write_atomically(fs::path(parsed.out_dir) / "validation.md",
-                     validation_markdown(parsed, reference_file, results, verdict, summary, errors));
+                     validation_markdown(parsed, reference_file, results, verdict, momentum, summary, errors));
   } catch (const std::exception& e) {
     std::cerr << "hvi: error: " << e.what() << "\n";
     return exit_run_error;
@@ -569,6 +635,9 @@ int command_validate(const std::vector<std::string>& args) {
     if (!errors.empty()) std::cout << "\nruns in error (they fail every target):\n" << errors;
     std::cout << "\ntargets (reference rows); beats LS-DYNA cells read best (lin, nonlin):\n"
               << verdict.text() << "\n"
+              << "residual velocity taken apart: momentum lost by kind of contact (% of impact), and the leading "
+                 "material's velocity (front %, shown, not judged):\n"
+              << momentum.text() << "\n"
               << summary_lines(summary) << "written: " << (fs::path(parsed.out_dir) / "validation.json").string()
               << ", " << (fs::path(parsed.out_dir) / "validation.md").string() << "\n";
   }

@@ -89,7 +89,7 @@ int command_validate_whipple(const std::vector<std::string>& args) {
   if (!db.empty()) store = std::make_unique<RunStore>(db);
   std::vector<ShotResult> results(shots.size());
   std::mutex err_mutex;
-  int done = 0;
+  std::size_t done = 0;
   const int threads_n = study::resolve_jobs(jobs, shots.size());
   const double wall = study::parallel_for(shots.size(), threads_n, [&](std::size_t i) {
     ShotResult& r = results[i];

@@ -83,6 +83,14 @@ Measurements measure(const Simulation& sim) {
       if (particles.part[i] == projectile) advance.push_back({direction * particles.z[i], particles.mass[i]});
     if (advance.size() >= 10) {
       const double front = weighted_percentile(advance, 0.98);
+      // The leading material: the particles at or ahead of that front (at least one, the front's own).
+      double lead_mass = 0, lead_momentum = 0;
+      for (int i = 0; i < particles.size(); ++i)
+        if (particles.part[i] == projectile && direction * particles.z[i] >= front) {
+          lead_mass += particles.mass[i];
+          lead_momentum += particles.mass[i] * particles.vz[i];
+        }
+      if (lead_mass > 0 && speed > 0) m.front_velocity_pct = 100.0 * direction * (lead_momentum / lead_mass) / speed;
       std::vector<std::pair<double, double>> disc;
       for (int i = 0; i < particles.size(); ++i)
         if (particles.part[i] == projectile && direction * particles.z[i] >= front - p.diameter)

@@ -126,6 +126,8 @@ int ParticleContact::particle_pairs(ParticleStore& P, double dt) {
         const PairForce f = contact_law(params_, overlap, nr, nz, vr, vz, m_red, dt, dt_stiffness_);
         P.fr[j] += f.fr; P.fz[j] += f.fz;
         P.fr[i] -= f.fr; P.fz[i] -= f.fz;
+        pair_axial_by_part_[P.part[j]] += f.fz;
+        pair_axial_by_part_[P.part[i]] -= f.fz;
         const double closing = -(vr * nr + vz * nz);
         if (closing > 0) dt_limit_ = std::min(dt_limit_, params_.closing_fraction * std::min(P.nominal_radius[i], P.nominal_radius[j]) / closing);
         ++touching;
@@ -260,6 +262,8 @@ int ParticleContact::particle_faces(ParticleStore& P, NodeStore& nodes, const Pe
       nodes.fr[b] -= wb * f.fr; nodes.fz[b] -= wb * f.fz;
       nodes.fr_contact[a] -= wa * f.fr; nodes.fz_contact[a] -= wa * f.fz;
       nodes.fr_contact[b] -= wb * f.fr; nodes.fz_contact[b] -= wb * f.fz;
+      face_axial_by_part_[P.part[i]] += f.fz;
+      face_axial_by_part_[part] -= f.fz;
       const double closing = -(vr * nr + vz * nz);
       if (closing > 0) dt_limit_ = std::min(dt_limit_, params_.closing_fraction * P.nominal_radius[i] / closing);
       ++touching;
@@ -336,6 +340,8 @@ int ParticleContact::apply(ParticleStore& particles, NodeStore& nodes, const Pen
   previous_dt_ = current_dt_ > 0 ? current_dt_ : dt;
   current_dt_ = dt;
   dt_limit_ = std::numeric_limits<double>::max();
+  face_axial_by_part_.assign(surfaces.num_parts(), 0.0);
+  pair_axial_by_part_.assign(surfaces.num_parts(), 0.0);
   if (particles.size() == 0) { new_faces_.clear(); return 0; }
   build_particle_grid(particles);
   build_face_grid(nodes, surfaces);

@@ -46,6 +46,11 @@ class ParticleContact {
   // (measured on the pairs found close in the last apply()).
   double time_step_limit() const { return dt_limit_; }
 
+  // Axial contact force on each part's material in the last apply() (per radian), from particle–face
+  // and from particle–particle contact. Pairs within one part cancel; over all parts each sums to zero.
+  const std::vector<double>& face_axial_force_by_part() const { return face_axial_by_part_; }
+  const std::vector<double>& pair_axial_force_by_part() const { return pair_axial_by_part_; }
+
  private:
   void build_particle_grid(const ParticleStore& particles);
   void build_face_grid(const NodeStore& nodes, const PenaltyContact& surfaces);
@@ -74,6 +79,7 @@ class ParticleContact {
   std::vector<std::array<double, 3>> new_faces_;
   std::vector<std::uint8_t> may_shrink_;
   double dt_limit_ = std::numeric_limits<double>::max();
+  std::vector<double> face_axial_by_part_, pair_axial_by_part_;
   // particle grid
   double p_cell_ = 0, p_r0_ = 0, p_z0_ = 0;
   int p_nr_ = 0, p_nz_ = 0;

@@ -202,6 +202,8 @@ int PenaltyContact::contact_pair(NodeStore& nodes, int slave_part, int master_pa
     nodes.fr[b] -= wb * f_r; nodes.fz[b] -= wb * f_z;
     nodes.fr_contact[a] -= wa * f_r; nodes.fz_contact[a] -= wa * f_z;
     nodes.fr_contact[b] -= wb * f_r; nodes.fz_contact[b] -= wb * f_z;
+    axial_force_by_part_[slave_part] += f_z;
+    axial_force_by_part_[master_part] -= f_z;
     ++active;
   }
   return active;
@@ -221,6 +223,7 @@ int PenaltyContact::apply(NodeStore& nodes, double dt) {
   touching_.assign(nodes.size(), 0);
   if (touching_prev_.size() != touching_.size()) touching_prev_.assign(nodes.size(), 0);
   const int parts = static_cast<int>(surfaces_.size());
+  axial_force_by_part_.assign(parts, 0.0);
   std::vector<Box>& boxes = scratch_boxes_;
   boxes.resize(parts);
   for (int p = 0; p < parts; ++p) boxes[p] = bounding_box(nodes, p, 0.0);

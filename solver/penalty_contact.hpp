@@ -38,6 +38,9 @@ class PenaltyContact {
   void rebuild_surfaces(const NodeStore& nodes, const ElementStore& elems);
 
   const ContactSurface& surface(int part) const { return surfaces_[part]; }
+  // Axial contact force on each part in the last apply() (per radian, the sum over its nodes):
+  // what the other parts pushed it with. Equal and opposite pairs, so it sums to zero over parts.
+  const std::vector<double>& axial_force_by_part() const { return axial_force_by_part_; }
   int num_parts() const { return static_cast<int>(surfaces_.size()); }
 
  private:
@@ -58,6 +61,7 @@ class PenaltyContact {
   double closing_fraction_;
   double local_dt_limit_ = std::numeric_limits<double>::max();
   std::vector<double> median_length_;
+  std::vector<double> axial_force_by_part_;
   mutable std::vector<double> scratch_speed_;
   // bucket grid over the master surface being searched (rebuilt per part per step, no allocation
   // once warm): cells of size cell_, segments binned by their padded bounding box (CSR layout)

@@ -25,6 +25,10 @@ struct HistorySample {
 
 struct Measurements {
   std::optional<double> residual_velocity_pct;  // projectile centre-of-mass axial velocity, % of impact
+  // Mean axial velocity of the leading projectile material (the particles ahead of the cloud
+  // front that 98% of the projectile particle mass lies behind), % of impact: what a radiograph
+  // sees move at the front of the projectile's debris. Not the SPEC §4 residual (docs/measurements.md).
+  std::optional<double> front_velocity_pct;
   std::optional<double> hole_diameter_mm;
   std::optional<double> cloud_diameter_mm;
   std::optional<double> converted_pct;
@@ -41,6 +45,19 @@ struct OutcomeEvidence {
   double r_mm = 0, z_mm = 0; // a representative location (the farthest crossing / detachment)
   double time_us = 0;        // when it was first seen, after impact
   double hole_diameter_mm = 0;
+};
+
+// Where a part's axial momentum went (full body, kg m/s = N s, along +z; the projectile moves in
+// -z): what it had, what it has, and the axial impulse the other parts gave it through each kind
+// of contact. For a free part the three impulses account for the whole change, to round-off; for a
+// plate held at its edge the rest ("unaccounted") is the reaction of the held nodes.
+struct PartMomentumBudget {
+  std::string part;
+  double initial = 0, final = 0;
+  double solid_contact = 0;      // node-to-surface contact between the parts' elements
+  double particle_face = 0;      // particles against element faces
+  double particle_particle = 0;  // particles against particles
+  double unaccounted() const { return final - initial - solid_contact - particle_face - particle_particle; }
 };
 
 struct RunResult {
@@ -69,6 +86,7 @@ struct RunResult {
   double wall_s = 0;
   double us_per_element_cycle = 0;
   Measurements measurements;
+  std::vector<PartMomentumBudget> momentum_budget;  // one per part, in scene order
   std::vector<std::string> warnings;
   std::vector<std::string> notes;      // what the run left out and when (dormant parts)
   double skipped_element_cycles_fraction = 0;  // element updates left out (dormant parts) / all

@@ -42,6 +42,7 @@ json to_json(const RunResult& result) {
   }
   const Measurements& m = result.measurements;
   j["measurements"] = {{"residual_velocity_pct", measured(m.residual_velocity_pct)},
+                       {"front_velocity_pct", measured(m.front_velocity_pct)},
                        {"hole_diameter_mm", measured(m.hole_diameter_mm)},
                        {"cloud_diameter_mm", measured(m.cloud_diameter_mm)},
                        {"converted_pct", measured(m.converted_pct)},
@@ -67,6 +68,16 @@ json to_json(const RunResult& result) {
   j["hourglass_fraction"] = finite_or_null(result.hourglass_fraction);
   j["us_per_element_cycle"] = finite_or_null(result.us_per_element_cycle);
   j["energy"] = {{"initial", ledger(result.initial_energy)}, {"final", ledger(result.final_energy)}};
+  json budget = json::array();
+  for (const PartMomentumBudget& b : result.momentum_budget)
+    budget.push_back({{"part", b.part},
+                      {"initial_n_s", finite_or_null(b.initial)},
+                      {"final_n_s", finite_or_null(b.final)},
+                      {"impulse_n_s", {{"solid_contact", finite_or_null(b.solid_contact)},
+                                       {"particle_face", finite_or_null(b.particle_face)},
+                                       {"particle_particle", finite_or_null(b.particle_particle)}}},
+                      {"unaccounted_n_s", finite_or_null(b.unaccounted())}});
+  j["momentum_budget"] = budget;
   j["warnings"] = result.warnings;
   j["notes"] = result.notes;
   j["skipped_element_cycles_fraction"] = finite_or_null(result.skipped_element_cycles_fraction);

@@ -165,6 +165,30 @@ void Simulation::calc_contact_forces(double dt) {
   // stiffen every particle contact. The step is capped at twice the first (step()), so
   // omega dt <= 2 sqrt(s) stays below the explicit limit 2.
   particle_contact_->apply(particles_, nodes_, *contact_, dt, dt_first_);
+  // Each force acts over the step about to be taken (advance_nodes / advance_particles use this dt).
+  const auto& solid = contact_->axial_force_by_part();
+  const auto& face = particle_contact_->face_axial_force_by_part();
+  const auto& pair = particle_contact_->pair_axial_force_by_part();
+  for (std::size_t p = 0; p < impulse_.size(); ++p) {
+    if (p < solid.size()) impulse_[p].solid_contact += solid[p] * dt;
+    if (p < face.size()) impulse_[p].particle_face += face[p] * dt;
+    if (p < pair.size()) impulse_[p].particle_particle += pair[p] * dt;
+  }
+}
+
+std::vector<PartMomentumBudget> Simulation::momentum_budget() const {
+  std::vector<PartMomentumBudget> budget(scene_.parts.size());
+  for (std::size_t p = 0; p < budget.size(); ++p) {
+    budget[p].part = scene_.parts[p].name;
+    budget[p].initial = kTwoPi * impulse_[p].initial;
+    budget[p].solid_contact = kTwoPi * impulse_[p].solid_contact;
+    budget[p].particle_face = kTwoPi * impulse_[p].particle_face;
+    budget[p].particle_particle = kTwoPi * impulse_[p].particle_particle;
+  }
+  for (int n = 0; n < nodes_.size(); ++n)
+    if (nodes_.mass[n] > 0.0) budget[nodes_.part[n]].final += kTwoPi * nodes_.mass[n] * nodes_.vz[n];
+  for (int i = 0; i < particles_.size(); ++i) budget[particles_.part[i]].final += kTwoPi * particles_.mass[i] * particles_.vz[i];
+  return budget;
 }
 
 // --- Phase 2: accelerations, constraints, velocities to n+1/2, positions to n+1, ledger ---
@@ -577,9 +601,11 @@ void Simulation::begin() {
     writer_ = std::make_unique<FieldWriter>(result_.hdf5_path, elems_.part.data(), elems_.size());
   }
   double ke = 0, pz = 0;
+  impulse_.assign(scene_.parts.size(), PartImpulse{});
   for (int n = 0; n < nodes_.size(); ++n) {
     ke += nodes_.mass[n] * (nodes_.vr[n] * nodes_.vr[n] + nodes_.vz[n] * nodes_.vz[n]);
     pz += nodes_.mass[n] * nodes_.vz[n];
+    impulse_[nodes_.part[n]].initial += nodes_.mass[n] * nodes_.vz[n];
   }
   kinetic_ = 0.5 * ke;
   momentum_z_ = pz;
@@ -763,6 +789,7 @@ RunResult Simulation::finish() {
       skipped_element_cycles_ + element_cycles_ > 0 ? skipped_element_cycles_ / (skipped_element_cycles_ + element_cycles_) : 0.0;
   result_.us_per_element_cycle = steps_ > 0 && elems_.size() > 0 ? 1e6 * loop_s / (double(steps_) * elems_.size()) : 0;
   if (result_.status == "ok") result_.measurements = measure(*this);
+  result_.momentum_budget = momentum_budget();
   if (writer_) {
     // An unstable run keeps its last state for diagnosis; it is still never a result.
     if (result_.status != "ok" || next_snapshot_ < snapshot_times_.size()) write_snapshot(t_);

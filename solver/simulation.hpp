@@ -113,6 +113,11 @@ class Simulation {
   double kinetic_ = 0, internal_ = 0, internal_end_of_step_ = 0, hourglass_work_ = 0, contact_work_ = 0, momentum_z_ = 0;
   double particle_contact_work_ = 0;  // the particles' side of contact_work_
   double particle_energy_ = 0;  // internal energy carried by particles
+  // Axial momentum budget per part (per radian): momentum at the start, and the impulse received
+  // through each kind of contact (RunResult::momentum_budget).
+  struct PartImpulse { double initial = 0, solid_contact = 0, particle_face = 0, particle_particle = 0; };
+  std::vector<PartImpulse> impulse_;
+  std::vector<PartMomentumBudget> momentum_budget() const;
   double eroded_ = 0;           // kinetic energy lost by conversion (node shares -> one velocity)
   std::string failure_;
   RunResult result_;

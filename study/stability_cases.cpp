@@ -153,8 +153,8 @@ std::string expected_text(const StabilityCase& c) {
 bool finite_opt(const std::optional<double>& x) { return !x || std::isfinite(*x); }
 
 bool has_measurement(const Measurements& m) {
-  return m.residual_velocity_pct || m.hole_diameter_mm || m.cloud_diameter_mm || m.converted_pct ||
-         m.converted_by_temperature_pct;
+  return m.residual_velocity_pct || m.front_velocity_pct || m.hole_diameter_mm || m.cloud_diameter_mm ||
+         m.converted_pct || m.converted_by_temperature_pct;
 }
 
 }  // namespace
@@ -196,8 +196,8 @@ StabilityVerdict judge_stability(const StabilityCase& c, const StudyRun& run) {
   if (r.status == "ok") {
     // Everything an ok run reports is a number a user may plot: all finite.
     const Measurements& m = r.measurements;
-    if (!finite_opt(m.residual_velocity_pct) || !finite_opt(m.hole_diameter_mm) || !finite_opt(m.cloud_diameter_mm) ||
-        !finite_opt(m.converted_pct) || !finite_opt(m.converted_by_temperature_pct))
+    if (!finite_opt(m.residual_velocity_pct) || !finite_opt(m.front_velocity_pct) || !finite_opt(m.hole_diameter_mm) ||
+        !finite_opt(m.cloud_diameter_mm) || !finite_opt(m.converted_pct) || !finite_opt(m.converted_by_temperature_pct))
       problem("a measurement is not finite");
     for (double x : {r.energy_error, r.momentum_error, r.time, r.final_dt, r.min_dt, r.hourglass_fraction, r.wall_s})
       if (!std::isfinite(x)) problem("a run figure is not finite");

@@ -66,8 +66,11 @@ TEST(Conversion, ConservesMassAndMomentumAndBooksErodedEnergy) {
   EXPECT_GE(eroded, 0.0);
   EXPECT_NEAR(before.kinetic - after.kinetic, eroded, 1e-9 * before.kinetic);
   // Nodes left without elements carry nothing.
-  for (int n = 0; n < sim.nodes().size(); ++n)
-    if (sim.nodes().mass[n] == 0.0) EXPECT_EQ(sim.nodes().vz[n], 0.0);
+  for (int n = 0; n < sim.nodes().size(); ++n) {
+    if (sim.nodes().mass[n] == 0.0) {
+      EXPECT_EQ(sim.nodes().vz[n], 0.0);
+    }
+  }
   // ...and the run goes on, balancing its ledger, with particles in contact with the new faces.
   while (sim.step()) {
   }

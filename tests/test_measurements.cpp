@@ -1,0 +1,48 @@
+// Measurements on a constructed state (docs/measurements.md), where the answer is known by hand:
+// the projectile made wholly of particles, a leading group ahead of the rest.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+
+#include "measurements.hpp"
+#include "scene_io.hpp"
+#include "simulation.hpp"
+
+using namespace hvi;
+
+TEST(Measurements, ResidualIsTheCentreOfMassAndFrontVelocityTheLeadingMaterial) {
+  const Scene scene = load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/piekutowski/4-1360.json",
+                                 {"mesh.size_mm=1", "time.snapshots_us=[]", "output.hdf5=false",
+                                  "output.pictures=false"});
+  Simulation sim(scene, {});
+  const int projectile = 0;
+  ASSERT_EQ(scene.parts[projectile].name, "projectile");
+  std::vector<int> all;
+  for (int e = 0; e < sim.elements().size(); ++e)
+    if (sim.elements().part[e] == projectile) all.push_back(e);
+  sim.convert_elements(all);  // every projectile element is now a particle; its nodes carry nothing
+  ParticleStore& P = sim.particles_for_test();
+  ASSERT_GT(P.size(), 20);
+  const double v = std::abs(scene.parts[projectile].velocity_z);
+  double total = 0;
+  for (int i = 0; i < P.size(); ++i) total += P.mass[i];
+  // A leading group of at least 5% of the mass (more than the 2% ahead of the cloud front) 10 mm
+  // ahead of the rest, moving at the impact speed; the rest at half of it.
+  double lead = 0;
+  for (int i = 0; i < P.size(); ++i) {
+    const bool leading = lead < 0.05 * total;
+    if (leading) lead += P.mass[i];
+    P.z[i] = leading ? -10e-3 : 0.0;
+    P.vz[i] = leading ? -v : -0.5 * v;
+    P.vr[i] = 0.0;
+  }
+  const double f = lead / total;
+  ASSERT_GE(f, 0.05);
+  ASSERT_LT(f, 0.5);
+  const Measurements m = measure(sim);
+  ASSERT_TRUE(m.residual_velocity_pct && m.front_velocity_pct);
+  EXPECT_NEAR(*m.residual_velocity_pct, 100.0 * f + 50.0 * (1.0 - f), 1e-9);  // centre of mass
+  EXPECT_NEAR(*m.front_velocity_pct, 100.0, 1e-9);                            // the leading group only
+  EXPECT_NEAR(*m.converted_pct, 100.0, 1e-9);
+}
