@@ -23,8 +23,20 @@ find_package(ZLIB REQUIRED)
 
 # The solver library: one concept per file under solver/.
 file(GLOB HVI_SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/solver/*.cpp)
-add_library(hvi_solver STATIC ${HVI_SOLVER_SOURCES})
-target_include_directories(hvi_solver PUBLIC ${CMAKE_SOURCE_DIR}/solver)
+# The solver build's fingerprint (solver/solver_build.hpp): a digest of every solver source,
+# regenerated when any of them changes, so the store never reuses a run another solver made.
+file(GLOB HVI_SOLVER_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/solver/*.cpp ${CMAKE_SOURCE_DIR}/solver/*.hpp)
+string(REPLACE ";" "|" HVI_SOLVER_FILES_ARG "${HVI_SOLVER_FILES}")
+set(HVI_FINGERPRINT_HEADER ${CMAKE_BINARY_DIR}/generated/solver_fingerprint.hpp)
+add_custom_command(
+  OUTPUT ${HVI_FINGERPRINT_HEADER}
+  COMMAND ${CMAKE_COMMAND} "-DSOURCES=${HVI_SOLVER_FILES_ARG}" "-DOUTPUT=${HVI_FINGERPRINT_HEADER}"
+          -P ${CMAKE_SOURCE_DIR}/cmake/solver_fingerprint.cmake
+  DEPENDS ${HVI_SOLVER_FILES} ${CMAKE_SOURCE_DIR}/cmake/solver_fingerprint.cmake
+  COMMENT "Fingerprinting the solver sources"
+  VERBATIM)
+add_library(hvi_solver STATIC ${HVI_SOLVER_SOURCES} ${HVI_FINGERPRINT_HEADER})
+target_include_directories(hvi_solver PUBLIC ${CMAKE_SOURCE_DIR}/solver PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(hvi_solver PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json hdf5::hdf5 Threads::Threads)
 target_compile_definitions(hvi_solver PUBLIC
   HVI_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs"

@@ -17,6 +17,7 @@
 #include "cli_options.hpp"
 #include "output_files.hpp"
 #include "run_store.hpp"
+#include "solver_build.hpp"
 
 namespace hvi::cli {
 
@@ -24,8 +25,10 @@ const char* const campaign_help =
     "campaign: for each velocity of CAMPAIGN.json (docs/campaign-format.md) finds the critical\n"
     "diameter by simulation (probe from the Christiansen estimate, then bisection), N velocities at a\n"
     "time (--jobs, default: cores), storing every run in the SQLite file (--db, default hvi.db).\n"
-    "Runs already stored with the same resolved input are reused; the same document run again\n"
-    "resumes its campaign (after a kill too). Progress on stderr; the BLE table on stdout; the\n"
+    "Runs already stored with the same resolved input, material data and solver build are reused;\n"
+    "the same document run again resumes its campaign (after a kill too), unless another solver\n"
+    "build made its steps: then a new campaign starts and the old one stays in the store.\n"
+    "Progress on stderr; the BLE table on stdout; the\n"
     "curve also in DIR/ble.json and DIR/ble.svg (--out, default out/campaign/<name>).\n"
     "Ctrl-C stops the running solves and leaves the campaign cancelled (run the command again to\n"
     "resume). Exit status: 0 done, 1 error or cancelled, 2 bad input.\n"
@@ -72,6 +75,15 @@ int command_campaign(const std::vector<std::string>& args) {
   try {
     RunStore store(db);
     const std::int64_t id = create_or_find_campaign(store, spec);
+    // Say when the same document was run before by another solver build (a new campaign then).
+    const std::string spec_hash = input_hash(spec.to_json());
+    for (const Campaign& c : store.list_campaigns()) {
+      if (c.id == id || input_hash(c.spec) != spec_hash) continue;
+      std::string builds;
+      for (const std::string& b : store.solver_builds_of(c.id)) builds += (builds.empty() ? "" : ", ") + b;
+      std::cerr << "campaign " << c.id << " has the same document, made by solver build " << builds
+                << "; this build is " << solver_build() << ", so its runs are not reused\n";
+    }
     std::cerr << "campaign " << id << " (" << spec.name << "): " << spec.velocities_km_s.size()
               << " velocities, bracket [" << spec.d_lo_mm << ", " << spec.d_hi_mm << "] mm, tolerance "
               << spec.tolerance_mm << " mm, store " << db << "\n";

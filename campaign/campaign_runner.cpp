@@ -11,9 +11,11 @@
 
 #include "bisection.hpp"
 #include "input_hash.hpp"
+#include "run_key.hpp"
 #include "run_result_json.hpp"
 #include "scene_io.hpp"
 #include "solver.hpp"
+#include "solver_build.hpp"
 
 namespace hvi {
 namespace {
@@ -84,15 +86,22 @@ VelocityResult velocity_result(std::int64_t campaign_id, const VelocityWork& w, 
 std::int64_t create_or_find_campaign(RunStore& store, const CampaignSpec& spec) {
   const json doc = spec.to_json();
   const std::string hash = input_hash(doc);
-  for (const Campaign& c : store.list_campaigns())
-    if (input_hash(c.spec) == hash) return c.id;
+  for (const Campaign& c : store.list_campaigns()) {
+    if (input_hash(c.spec) != hash) continue;
+    // The same document, but its steps made by another solver build: its curve is that solver's,
+    // and replaying its steps would mix two solvers' outcomes in one search. A new campaign
+    // starts; the old one stays, with its curve, for comparison.
+    const std::vector<std::string> builds = store.solver_builds_of(c.id);
+    if (std::any_of(builds.begin(), builds.end(), [](const std::string& b) { return b != solver_build(); })) continue;
+    return c.id;
+  }
   return store.create_campaign(spec.name, doc);
 }
 
 StoredRun run_or_reuse(RunStore& store, const json& resolved_scene, const std::function<bool()>& cancelled,
                        bool* reused) {
   if (reused) *reused = false;
-  if (auto stored = store.find_run(input_hash(resolved_scene))) {
+  if (auto stored = store.find_run(run_key(resolved_scene, solver_build()))) {
     if (reused) *reused = true;
     return *stored;
   }
@@ -114,7 +123,7 @@ StoredRun run_or_reuse(RunStore& store, const json& resolved_scene, const std::f
     r.result = result;
     return r;
   }
-  return store.put_run(new_run_from_json(resolved_scene, result, HVI_VERSION));
+  return store.put_run(new_run_from_json(resolved_scene, result, solver_build()));
 }
 
 CampaignState run_campaign(RunStore& store, std::int64_t campaign_id, const CampaignOptions& options) {

@@ -3,6 +3,9 @@
 #include <array>
 #include <utility>
 
+#include "run_key.hpp"
+#include "solver_build.hpp"
+
 namespace hvi {
 namespace {
 
@@ -263,10 +266,10 @@ RunStore::RunStore(const std::string& path, std::chrono::milliseconds busy_timeo
   tx.commit();
 }
 
-std::optional<StoredRun> RunStore::find_run(const std::string& input_hash) {
+std::optional<StoredRun> RunStore::find_run(const std::string& key) {
   std::lock_guard lock(mutex_);
   Statement select(db_, sql({"SELECT ", run_columns, " FROM runs WHERE input_hash = ?1"}));
-  select.bind(1, input_hash);
+  select.bind(1, key);
   if (!select.step()) return std::nullopt;
   return read_run(select);
 }
@@ -281,7 +284,7 @@ std::optional<StoredRun> RunStore::get_run(std::int64_t id) {
 
 StoredRun RunStore::put_run(const NewRun& run) {
   std::lock_guard lock(mutex_);
-  const std::string hash = input_hash(run.input);
+  const std::string hash = run_key(run.input, run.solver_version);
   Transaction tx(db_);
   Statement insert(db_,
                    "INSERT INTO runs (input_hash, input_json, solver_version, status, error, outcome, "
@@ -301,6 +304,17 @@ StoredRun RunStore::put_run(const NewRun& run) {
   StoredRun stored = read_run(select);
   tx.commit();
   return stored;
+}
+
+std::vector<std::string> RunStore::solver_builds_of(std::int64_t campaign_id) {
+  std::lock_guard lock(mutex_);
+  Statement select(db_,
+                   "SELECT DISTINCT r.solver_version FROM campaign_runs c JOIN runs r ON r.id = c.run_id "
+                   "WHERE c.campaign_id = ?1 ORDER BY r.solver_version");
+  select.bind(1, campaign_id);
+  std::vector<std::string> builds;
+  while (select.step()) builds.push_back(select.column_text(0));
+  return builds;
 }
 
 std::int64_t RunStore::create_campaign(const std::string& name, const json& spec) {
@@ -528,7 +542,7 @@ CampaignState RunStore::queue_campaign(std::int64_t campaign_id) {
 
 RunSubmission RunStore::submit_run_request(const json& resolved_scene) {
   std::lock_guard lock(mutex_);
-  const std::string hash = input_hash(resolved_scene);
+  const std::string hash = run_key(resolved_scene, solver_build());
   Transaction tx(db_);
   RunSubmission out;
   Statement existing(db_, sql({"SELECT ", run_request_columns, " FROM run_requests WHERE input_hash = ?1 "

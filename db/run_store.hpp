@@ -2,8 +2,11 @@
 // The SQLite store of campaigns, runs and their results (SPEC §6, §7): one file (default hvi.db),
 // shared by `hvi campaign`, `hvi ble` and `hvi serve`, each process with its own connection.
 //
-// - A run is keyed by input_hash(resolved input); put_run is insert-or-get, so a run whose hash is
-//   stored is reused, never duplicated, even when two processes race to store it.
+// - A run is keyed by run_key(resolved input, solver build) (run_key.hpp: the scene, the material
+//   files it names, the solver that ran it), kept in the column input_hash; put_run is
+//   insert-or-get, so a run whose key is stored is reused, never duplicated, even when two
+//   processes race to store it. A run made by another solver build, or with other material data,
+//   has another key: it stays in the store but is never reused.
 // - Every write is one transaction (WAL journal): a process killed at any moment (kill -9) leaves
 //   either the whole write or none of it, and the next open recovers the file.
 // - campaign_runs records each bisection step of a campaign velocity by its sequence number, so a
@@ -26,6 +29,7 @@
 #include <nlohmann/json.hpp>
 
 #include "input_hash.hpp"
+#include "run_key.hpp"
 #include "sqlite.hpp"
 
 namespace hvi {
@@ -48,7 +52,7 @@ WorkKind parse_work_kind(std::string_view text);
 // applied, defaults filled) whose hash identifies the run.
 struct NewRun {
   nlohmann::json input;
-  std::string solver_version;  // HVI_VERSION of the binary that ran it
+  std::string solver_version;  // solver_build() of the binary that ran it (part of the run's key)
   std::string status = "ok";   // "ok" or "error" (SPEC §8)
   std::string error;           // message when status is "error"
   std::string outcome;         // perforation | spall | no_failure | error (SPEC §5); "" = none
@@ -65,7 +69,7 @@ NewRun new_run_from_json(const nlohmann::json& resolved_input, const nlohmann::j
 
 struct StoredRun {
   std::int64_t id = 0;
-  std::string input_hash;
+  std::string input_hash;  // the run's key: run_key(input, solver_version)
   nlohmann::json input;
   std::string solver_version;
   std::string status;
@@ -122,7 +126,7 @@ struct WorkItem {
 // input); run_id names the stored run once there is one.
 struct RunRequest {
   std::int64_t id = 0;
-  std::string input_hash;
+  std::string input_hash;  // run_key(input, solver_build()) when it was submitted
   nlohmann::json input;
   CampaignState state = CampaignState::queued;  // queued, running, done, cancelled or error
   std::optional<std::int64_t> run_id;
@@ -158,12 +162,15 @@ class RunStore {
 
   const std::string& path() const { return db_.path(); }
 
-  // Runs.
-  std::optional<StoredRun> find_run(const std::string& input_hash);
+  // Runs. find_run takes a key (run_key.hpp); put_run keys the run by run_key(input, solver_version).
+  std::optional<StoredRun> find_run(const std::string& key);
   std::optional<StoredRun> get_run(std::int64_t id);
-  // Insert-or-get in one transaction: when a run with the same input hash is already stored, that
-  // row is returned unchanged (the first stored result wins).
+  // Insert-or-get in one transaction: when a run with the same key is already stored, that row is
+  // returned unchanged (the first stored result wins).
   StoredRun put_run(const NewRun& run);
+  // The solver builds of the runs linked to a campaign's steps (distinct, sorted): a campaign whose
+  // steps another solver made is not resumed by this one (create_or_find_campaign).
+  std::vector<std::string> solver_builds_of(std::int64_t campaign_id);
 
   // Campaigns.
   std::int64_t create_campaign(const std::string& name, const nlohmann::json& spec);
@@ -204,7 +211,7 @@ class RunStore {
   // returns its state afterwards (a cancelled or failed campaign goes back to queued: it resumes).
   // Throws StoreError when no campaign has this id.
   CampaignState queue_campaign(std::int64_t campaign_id);
-  // The request for this scene, or a new one (see RunSubmission).
+  // The request for this scene and this solver build, or a new one (see RunSubmission).
   RunSubmission submit_run_request(const nlohmann::json& resolved_scene);
   // Cancels the queued (not yet claimed) item of this campaign or run request and marks the
   // campaign or request cancelled; false when it had no queued item (running ones are stopped by

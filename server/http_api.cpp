@@ -8,6 +8,7 @@
 #include "config_error.hpp"
 #include "index_page.hpp"
 #include "request_validation.hpp"
+#include "solver_build.hpp"
 #include "status_documents.hpp"
 
 namespace hvi::server {
@@ -182,7 +183,7 @@ ApiResponse HttpApi::index_page(const ApiRequest& r) {
 
 ApiResponse HttpApi::health() {
   const QueueCounts q = store_.queue_counts();  // a query: the store answers, or this throws (503)
-  return json_response(200, {{"status", "ok"}, {"version", HVI_VERSION}, {"db", store_.path()},
+  return json_response(200, {{"status", "ok"}, {"version", HVI_VERSION}, {"solver_build", solver_build()}, {"db", store_.path()},
                              {"workers", scheduler_.workers()}, {"token_required", !options_.token.empty()},
                              {"queue", {{"queued", q.queued}, {"running", q.running}, {"done", q.done},
                                         {"cancelled", q.cancelled}}}});

@@ -20,6 +20,8 @@
 #include "campaign_runner.hpp"
 #include "campaign_spec.hpp"
 #include "input_hash.hpp"
+#include "run_key.hpp"
+#include "solver_build.hpp"
 #include "json_reader.hpp"
 
 using namespace hvi;
@@ -211,6 +213,34 @@ TEST(CampaignEndToEnd, SmallCampaignBracketsEachVelocityAndIsReusedWhole) {
   EXPECT_EQ(progress.find("->"), std::string::npos) << "a stored step was run again:\n" << progress;
   EXPECT_EQ(census(db, doc["campaign_id"].get<int>()).runs, before.runs);
   RecordProperty("first_campaign_s", std::to_string(first_s));
+}
+
+// A stored campaign is resumed only by the solver build that made its steps (db/run_key.hpp):
+// after a solver change the same document starts a new campaign, and the old one stays.
+TEST(CampaignStore, ACampaignMadeByAnotherSolverBuildIsNotResumed) {
+  const fs::path dir = scratch("solver_build");
+  RunStore store((dir / "hvi.db").string());
+  const CampaignSpec spec = load_campaign(monolithic_campaign, small_campaign);
+  const std::int64_t id = create_or_find_campaign(store, spec);
+  const json result = {{"status", "ok"}, {"outcome", "no_failure"}, {"stop_reason", "wall_settled"}, {"wall_s", 1.0}};
+  // A step made by this build: the same campaign is found again.
+  const json scene = campaign_run_scene(spec, 3, 1.0);
+  const StoredRun ours = store.put_run(new_run_from_json(scene, result, solver_build()));
+  EXPECT_EQ(store.find_run(run_key(scene, solver_build()))->id, ours.id);
+  store.link_run(id, 3, 0, 1.0, ours.id);
+  EXPECT_EQ(create_or_find_campaign(store, spec), id);
+  // A step another build made (an older binary on the same file): its run has another key, so this
+  // build does not reuse it, and the campaign is not resumed.
+  const json scene2 = campaign_run_scene(spec, 3, 2.0);
+  const StoredRun theirs = store.put_run(new_run_from_json(scene2, result, "0.0.9+0123456789abcdef"));
+  EXPECT_FALSE(store.find_run(run_key(scene2, solver_build())));
+  store.link_run(id, 3, 1, 2.0, theirs.id);
+  EXPECT_EQ(store.solver_builds_of(id), (std::vector<std::string>{"0.0.9+0123456789abcdef", solver_build()}));
+  const std::int64_t fresh = create_or_find_campaign(store, spec);
+  EXPECT_NE(fresh, id);
+  EXPECT_EQ(create_or_find_campaign(store, spec), fresh);  // and that one is this build's from now on
+  EXPECT_EQ(store.list_campaigns().size(), 2u);
+  fs::remove_all(dir);
 }
 
 // kill -9 in the middle of a campaign; the same command resumes it. Compared with an uninterrupted

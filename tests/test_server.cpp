@@ -30,6 +30,8 @@
 
 #include "campaign_spec.hpp"
 #include "input_hash.hpp"
+#include "run_key.hpp"
+#include "solver_build.hpp"
 #include "run_store.hpp"
 
 namespace {
@@ -381,7 +383,7 @@ TEST(Server, SingleRunIsQueuedRunAndReportedAsHviRunJson) {
   const Reply submitted = post(port, "/api/runs", scene.dump());
   ASSERT_EQ(submitted.status, 202) << submitted.body;
   const std::int64_t id = submitted.doc().at("id").get<std::int64_t>();
-  EXPECT_EQ(submitted.doc()["input_hash"], hvi::input_hash(scene));
+  EXPECT_EQ(submitted.doc()["input_hash"], hvi::run_key(scene, hvi::solver_build()));
   EXPECT_EQ(submitted.headers.find("Location")->second, "/api/runs/" + std::to_string(id));
 
   const json doc = wait_for_state(port, "/api/runs/" + std::to_string(id), {"done", "error", "cancelled"}, 60s);

@@ -155,7 +155,7 @@ TEST_F(StoreTest, RefusesNewerSchemaAndNonDatabaseFiles) {
 TEST_F(StoreTest, PutAndFindRoundTripEveryField) {
   RunStore store(path_);
   const NewRun run = sample_run(1);
-  const std::string hash = input_hash(run.input);
+  const std::string hash = run_key(run.input, run.solver_version);
   EXPECT_FALSE(store.find_run(hash));
 
   const StoredRun put = store.put_run(run);
@@ -165,7 +165,7 @@ TEST_F(StoreTest, PutAndFindRoundTripEveryField) {
   for (const StoredRun& r : {put, *found, *store.get_run(put.id)}) {
     EXPECT_EQ(r.id, put.id);
     EXPECT_EQ(r.input_hash, hash);
-    EXPECT_EQ(input_hash(r.input), hash);
+    EXPECT_EQ(run_key(r.input, r.solver_version), hash);
     EXPECT_EQ(canonical_json(r.input), canonical_json(run.input));
     EXPECT_EQ(r.solver_version, "0.1.0");
     EXPECT_EQ(r.status, "ok");
@@ -194,7 +194,40 @@ TEST_F(StoreTest, PutAndFindRoundTripEveryField) {
   NewRun bad = sample_run(3);
   bad.outcome = "perforated";
   EXPECT_THROW(store.put_run(bad), StoreError);
-  EXPECT_FALSE(store.find_run(input_hash(bad.input)));
+  EXPECT_FALSE(store.find_run(run_key(bad.input, bad.solver_version)));
+}
+
+// The run key (run_key.hpp) covers the scene, the material files it names and the solver build:
+// editing a material file or changing the solver gives another key, so the stored run is not reused.
+TEST_F(StoreTest, RunKeyFollowsTheMaterialFileAndTheSolverBuild) {
+  const json scene = scene_input(0);  // names "aa6061-t6"
+  const std::string key = run_key(scene, "0.1.0+a");
+  EXPECT_EQ(key.size(), 64u);
+  EXPECT_EQ(run_key(scene, "0.1.0+a"), key);
+  EXPECT_NE(run_key(scene, "0.1.0+b"), key);
+  EXPECT_NE(run_key(scene_input(1), "0.1.0+a"), key);
+  const json identity = run_identity(scene, "0.1.0+a");
+  EXPECT_EQ(identity["materials"]["aa6061-t6"]["density_kg_m3"], 2700);
+  // The same scene against a configs directory whose aa6061-t6 has another Wc.
+  const fs::path configs = dir_ / "configs";
+  fs::create_directories(configs / "materials");
+  json edited = identity["materials"]["aa6061-t6"];
+  edited["failure"]["cockcroft_latham_wc_mpa"] = 300;
+  std::ofstream(configs / "materials" / "aa6061-t6.json") << edited.dump(1);
+  const char* before = std::getenv("HVI_CONFIG_DIR");
+  const std::string saved = before ? before : "";
+  ::setenv("HVI_CONFIG_DIR", configs.c_str(), 1);
+  const std::string edited_key = run_key(scene, "0.1.0+a");
+  fs::remove(configs / "materials" / "aa6061-t6.json");
+  const std::string missing_key = run_key(scene, "0.1.0+a");  // no such file: null, still a key
+  const json missing = run_identity(scene, "0.1.0+a");
+  if (before) ::setenv("HVI_CONFIG_DIR", saved.c_str(), 1);
+  else ::unsetenv("HVI_CONFIG_DIR");
+  EXPECT_NE(edited_key, key);
+  EXPECT_NE(missing_key, key);
+  EXPECT_NE(missing_key, edited_key);
+  EXPECT_TRUE(missing["materials"]["aa6061-t6"].is_null());
+  EXPECT_EQ(run_key(scene, "0.1.0+a"), key);  // the real file again
 }
 
 TEST_F(StoreTest, SameHashTwiceIsOneRow) {
@@ -452,12 +485,12 @@ TEST_F(StoreTest, ProcessKilledBetweenPutsLosesNoCommittedRun) {
   EXPECT_LE(stored, reported + 1);  // at most the one the kill interrupted after its commit
   RecordProperty("runs_stored_before_kill", static_cast<int>(stored));
   for (int i = 0; i < stored; ++i) {  // complete rows, in order, none skipped
-    const std::optional<StoredRun> run = store.find_run(input_hash(scene_input(i)));
+    const std::optional<StoredRun> run = store.find_run(run_key(scene_input(i), "0.1.0"));
     ASSERT_TRUE(run) << "input " << i;
     EXPECT_EQ(run->result, sample_run(i).result);
     EXPECT_EQ(run->outcome, "perforation");
   }
-  EXPECT_EQ(store.put_run(sample_run(0)).id, store.find_run(input_hash(scene_input(0)))->id);  // reused
+  EXPECT_EQ(store.put_run(sample_run(0)).id, store.find_run(run_key(scene_input(0), "0.1.0"))->id);  // reused
   EXPECT_EQ(count("runs"), stored);
 }
 
