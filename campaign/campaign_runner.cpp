@@ -84,18 +84,10 @@ VelocityResult velocity_result(std::int64_t campaign_id, const VelocityWork& w, 
 }  // namespace
 
 std::int64_t create_or_find_campaign(RunStore& store, const CampaignSpec& spec) {
-  const json doc = spec.to_json();
-  const std::string hash = input_hash(doc);
-  for (const Campaign& c : store.list_campaigns()) {
-    if (input_hash(c.spec) != hash) continue;
-    // The same document, but its steps made by another solver build: its curve is that solver's,
-    // and replaying its steps would mix two solvers' outcomes in one search. A new campaign
-    // starts; the old one stays, with its curve, for comparison.
-    const std::vector<std::string> builds = store.solver_builds_of(c.id);
-    if (std::any_of(builds.begin(), builds.end(), [](const std::string& b) { return b != solver_build(); })) continue;
-    return c.id;
-  }
-  return store.create_campaign(spec.name, doc);
+  // A stored campaign with the same document is resumed unless another solver build made some of
+  // its steps: its curve is that solver's, and replaying its steps would mix two solvers' outcomes
+  // in one search. Then a new campaign starts; the old one stays, with its curve, for comparison.
+  return store.find_or_create_campaign(spec.name, spec.to_json(), solver_build());
 }
 
 StoredRun run_or_reuse(RunStore& store, const json& resolved_scene, const std::function<bool()>& cancelled,

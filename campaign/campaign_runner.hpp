@@ -27,8 +27,9 @@ struct CampaignOptions {
   const std::atomic<bool>* cancel = nullptr;
 };
 
-// Creates the campaign, or finds the stored one with the same resolved document (to_json hash) so
-// that repeating a command resumes or reuses it. Returns its id.
+// Creates the campaign, or finds the stored one with the same resolved document (to_json hash)
+// whose steps this solver build made, so that repeating a command resumes or reuses it; atomic
+// against other processes on the same file (RunStore::find_or_create_campaign). Returns its id.
 std::int64_t create_or_find_campaign(RunStore& store, const CampaignSpec& spec);
 
 // Runs (or resumes) campaign `campaign_id` to its end and returns its final state: done (every

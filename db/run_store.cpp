@@ -329,6 +329,32 @@ std::int64_t RunStore::create_campaign(const std::string& name, const json& spec
   return id;
 }
 
+std::int64_t RunStore::find_or_create_campaign(const std::string& name, const json& spec,
+                                               const std::string& solver_build) {
+  std::lock_guard lock(mutex_);
+  const std::string hash = input_hash(spec);
+  Transaction tx(db_);  // BEGIN IMMEDIATE: the write lock is held from the search to the insert
+  Statement select(db_, "SELECT id, spec_json FROM campaigns ORDER BY id");
+  while (select.step()) {
+    if (input_hash(json::parse(select.column_text(1))) != hash) continue;
+    const std::int64_t id = select.column_int(0);
+    Statement other(db_,
+                    "SELECT 1 FROM campaign_runs c JOIN runs r ON r.id = c.run_id "
+                    "WHERE c.campaign_id = ?1 AND r.solver_version <> ?2 LIMIT 1");
+    other.bind(1, id).bind(2, solver_build);
+    if (other.step()) continue;  // another build made some of its steps
+    tx.commit();
+    return id;
+  }
+  Statement insert(db_,
+                   "INSERT INTO campaigns (name, spec_json, state, created_at, updated_at) "
+                   "VALUES (?1, ?2, 'queued', " HVI_NOW ", " HVI_NOW ")");
+  insert.bind(1, name).bind(2, dump(spec)).run();
+  const std::int64_t id = db_.last_insert_rowid();
+  tx.commit();
+  return id;
+}
+
 std::optional<Campaign> RunStore::get_campaign(std::int64_t id) {
   std::lock_guard lock(mutex_);
   Statement select(db_, sql({"SELECT ", campaign_columns, " FROM campaigns WHERE id = ?1"}));

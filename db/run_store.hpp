@@ -174,6 +174,11 @@ class RunStore {
 
   // Campaigns.
   std::int64_t create_campaign(const std::string& name, const nlohmann::json& spec);
+  // The campaign with this spec (same input_hash) whose steps were all made by `solver_build` (or
+  // that has none yet), else a new one — found or created in one write transaction, so processes
+  // racing on one file with the same document get one campaign.
+  std::int64_t find_or_create_campaign(const std::string& name, const nlohmann::json& spec,
+                                       const std::string& solver_build);
   std::optional<Campaign> get_campaign(std::int64_t id);
   std::vector<Campaign> list_campaigns();  // by id
   // Throws StoreError when no campaign has this id.

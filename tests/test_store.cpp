@@ -230,6 +230,25 @@ TEST_F(StoreTest, RunKeyFollowsTheMaterialFileAndTheSolverBuild) {
   EXPECT_EQ(run_key(scene, "0.1.0+a"), key);  // the real file again
 }
 
+// Processes racing to start the same campaign documents on one file get one campaign each.
+TEST_F(StoreTest, RacingFindOrCreateCampaignMakesOneCampaignPerDocument) {
+  { RunStore init(path_); }
+  constexpr int threads = 4, documents = 10;
+  std::vector<std::vector<std::int64_t>> ids(threads, std::vector<std::int64_t>(documents, 0));
+  std::latch start(threads);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&, t] {
+      RunStore store(path_);  // one connection each, as separate processes have
+      start.arrive_and_wait();
+      for (int k = 0; k < documents; ++k) ids[t][k] = store.find_or_create_campaign("c", json{{"name", "c"}, {"k", k}}, "0.1.0+a");
+    });
+  for (std::thread& th : pool) th.join();
+  for (int k = 0; k < documents; ++k)
+    for (int t = 1; t < threads; ++t) EXPECT_EQ(ids[t][k], ids[0][k]) << "document " << k;
+  EXPECT_EQ(count("campaigns"), documents);
+}
+
 TEST_F(StoreTest, SameHashTwiceIsOneRow) {
   RunStore store(path_);
   const StoredRun first = store.put_run(sample_run(1));
