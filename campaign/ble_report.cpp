@@ -40,8 +40,11 @@ std::string ble_table(const json& doc) {
                 "emp. mm", "diff %", "runs", "wall s", "max dE", "state / anomalies");
   out << line;
   for (const json& v : doc.value("velocities", json::array())) {
-    const std::string bracket = "[" + number_or_dash(v.value("d_no_fail_mm", json())) + ", " +
-                                number_or_dash(v.value("d_fail_mm", json())) + "]";
+    std::string bracket = "[";  // appended, not "[" + ...: GCC 12 warns falsely (-Wrestrict) on that form
+    bracket += number_or_dash(v.value("d_no_fail_mm", json()));
+    bracket += ", ";
+    bracket += number_or_dash(v.value("d_fail_mm", json()));
+    bracket += "]";
     std::string notes = v.value("state", "");
     for (const json& a : v.value("anomalies", json::array())) notes += "; " + a.value("kind", "") + ": " + a.value("message", "");
     // The fixed columns fit the buffer; the notes (anomaly messages) can be long and go after it.

@@ -317,14 +317,18 @@ std::vector<std::string> RunStore::solver_builds_of(std::int64_t campaign_id) {
   return builds;
 }
 
-std::int64_t RunStore::create_campaign(const std::string& name, const json& spec) {
-  std::lock_guard lock(mutex_);
-  Transaction tx(db_);
+std::int64_t RunStore::insert_campaign(const std::string& name, const json& spec) {
   Statement insert(db_,
                    "INSERT INTO campaigns (name, spec_json, state, created_at, updated_at) "
                    "VALUES (?1, ?2, 'queued', " HVI_NOW ", " HVI_NOW ")");
   insert.bind(1, name).bind(2, dump(spec)).run();
-  const std::int64_t id = db_.last_insert_rowid();
+  return db_.last_insert_rowid();
+}
+
+std::int64_t RunStore::create_campaign(const std::string& name, const json& spec) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(db_);
+  const std::int64_t id = insert_campaign(name, spec);
   tx.commit();
   return id;
 }
@@ -346,11 +350,7 @@ std::int64_t RunStore::find_or_create_campaign(const std::string& name, const js
     tx.commit();
     return id;
   }
-  Statement insert(db_,
-                   "INSERT INTO campaigns (name, spec_json, state, created_at, updated_at) "
-                   "VALUES (?1, ?2, 'queued', " HVI_NOW ", " HVI_NOW ")");
-  insert.bind(1, name).bind(2, dump(spec)).run();
-  const std::int64_t id = db_.last_insert_rowid();
+  const std::int64_t id = insert_campaign(name, spec);
   tx.commit();
   return id;
 }

@@ -230,6 +230,8 @@ class RunStore {
                              const std::string& error = "");
 
  private:
+  // Inserts a queued campaign row; the caller holds mutex_ and a transaction.
+  std::int64_t insert_campaign(const std::string& name, const nlohmann::json& spec);
   std::mutex mutex_;
   Database db_;
 };
