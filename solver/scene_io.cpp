@@ -234,6 +234,19 @@ void apply_override(json& root, const std::string& assignment) {
       at = element_path(at, index);
       continue;
     }
+    if (node->is_string() && i > 0 && steps[i - 1].key == "material" && !steps[i - 1].bracketed) {
+      // A material given by name, and an override reaching into it ("--set
+      // projectile.material.failure.cockcroft_latham_wc_mpa=139"): the part gets an inline copy of
+      // the named file, which the override then edits. The file itself is untouched, and the other
+      // parts naming it keep it.
+      const std::string name = node->get<std::string>();
+      const std::string file = material_path(name, at);
+      std::error_code ec;
+      if (!std::filesystem::exists(file, ec)) throw ConfigError(at, "unknown material \"" + name + "\" (no file " + file + ")");
+      *node = load_json_file(file);
+      if (!node->is_object()) throw ConfigError(at, file + ": a material file holds one object");
+      (*node)["name"] = name + " (edited)";  // what runs, pictures and stored inputs show
+    }
     if (!node->is_object())
       throw ConfigError(where(at), std::string("is a ") + node->type_name() +
                                        ", not an object (cannot set \"" + step.key + "\")");

@@ -7,7 +7,6 @@
 
 #include "config_error.hpp"
 #include "json_reader.hpp"
-#include "material_io.hpp"
 #include "scene_io.hpp"
 
 namespace hvi::study {
@@ -15,58 +14,6 @@ namespace hvi::study {
 namespace {
 
 using nlohmann::json;
-
-bool all_digits(const std::string& s) {
-  return std::all_of(s.begin(), s.end(), [](unsigned char c) { return c >= '0' && c <= '9'; });
-}
-
-// The node at a dotted path with [i] indices ("blocks[0].material"), or nullptr when the path does
-// not lead anywhere (apply_override then reports the problem with its own message).
-json* find_node(json& root, const std::string& path) {
-  json* node = &root;
-  std::size_t i = 0;
-  while (i < path.size()) {
-    const std::size_t end = path.find_first_of(".[", i);
-    const std::string key = path.substr(i, end == std::string::npos ? std::string::npos : end - i);
-    if (!key.empty()) {
-      if (node->is_object() && node->contains(key))
-        node = &(*node)[key];
-      else if (node->is_array() && all_digits(key) && key.size() <= 9 && std::stoul(key) < node->size())
-        node = &(*node)[std::stoul(key)];
-      else
-        return nullptr;
-    }
-    i = end == std::string::npos ? path.size() : end;
-    while (i < path.size() && path[i] == '[') {
-      const std::size_t close = path.find(']', i);
-      if (close == std::string::npos || !node->is_array()) return nullptr;
-      const std::string index = path.substr(i + 1, close - i - 1);
-      if (index.empty() || !all_digits(index) || index.size() > 9 ||
-          std::stoul(index) >= node->size())
-        return nullptr;
-      node = &(*node)[std::stoul(index)];
-      i = close + 1;
-    }
-    if (i < path.size() && path[i] == '.') ++i;
-  }
-  return node;
-}
-
-// Replaces every material named by a string at `prefix` (a path ending in ".material" or equal to
-// "material") by its file's object, keeping the name it was known by.
-void inline_named_material(json& root, const std::string& material_path_in_scene) {
-  json* node = find_node(root, material_path_in_scene);
-  if (!node || !node->is_string()) return;
-  const std::string name = node->get<std::string>();
-  const std::string file = material_path(name, material_path_in_scene);  // refuses a non-plain name
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec))
-    throw ConfigError(material_path_in_scene, "unknown material \"" + name + "\" (no file " + file + ")");
-  json object = load_json_file(file);
-  if (!object.is_object()) throw ConfigError(material_path_in_scene, "material file " + file + " is not an object");
-  if (!object.contains("name")) object["name"] = name;
-  *node = std::move(object);
-}
 
 // Splits at commas outside brackets, braces and strings.
 std::vector<std::string> split_top_level(const std::string& text) {
@@ -98,23 +45,9 @@ std::vector<std::string> split_top_level(const std::string& text) {
 
 }  // namespace
 
-void apply_study_override(json& scene, const std::string& assignment) {
-  const std::size_t eq = assignment.find('=');
-  if (eq != std::string::npos) {
-    const std::string path = assignment.substr(0, eq);
-    // The material segment: "material." at the start or ".material." inside the path.
-    std::size_t at = path.rfind(".material.");
-    std::string prefix;
-    if (at != std::string::npos) prefix = path.substr(0, at + 9);
-    else if (path.rfind("material.", 0) == 0) prefix = "material";
-    if (!prefix.empty()) inline_named_material(scene, prefix);
-  }
-  apply_override(scene, assignment);
-}
-
 json variant_json(const std::string& scene_path, const std::vector<std::string>& assignments) {
   json root = load_json_file(scene_path);
-  for (const std::string& a : assignments) apply_study_override(root, a);
+  for (const std::string& a : assignments) apply_override(root, a);
   return root;
 }
 

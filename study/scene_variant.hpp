@@ -1,10 +1,8 @@
 #pragma once
 // One variant of a scene for a study: the scene file's JSON with a list of "key.path=value"
-// assignments applied, exactly like `hvi run --set` (solver/scene_io.hpp), with one addition: a
-// path below a part's material (`projectile.material.density_kg_m3=7800`) first replaces a material
-// given by name with the contents of its file (configs/materials/<name>.json), so a study can vary
-// one material field without restating the whole material. Every variant is validated before any
-// run starts; bad input is a ConfigError naming the field.
+// assignments applied, exactly like `hvi run --set` (hvi::apply_override, solver/scene_io.hpp; a
+// path below a material given by name edits an inline copy of its file). Every variant is
+// validated before any run starts; bad input is a ConfigError naming the field.
 #include <string>
 #include <vector>
 
@@ -13,9 +11,6 @@
 #include "scene.hpp"
 
 namespace hvi::study {
-
-// Applies one assignment to a scene document (material inlining, then hvi::apply_override).
-void apply_study_override(nlohmann::json& scene, const std::string& assignment);
 
 // The scene file with the assignments applied, in order.
 nlohmann::json variant_json(const std::string& scene_path, const std::vector<std::string>& assignments);

@@ -9,6 +9,7 @@
 #include "machine_info.hpp"
 #include "output_files.hpp"
 #include "run_result_json.hpp"
+#include "scene_io.hpp"
 #include "scene_variant.hpp"
 #include "table.hpp"
 
@@ -176,7 +177,7 @@ StudyRun prepare_stability_run(const StabilityCase& c, const std::string& out_di
   const std::string path = c.scene_file.empty() ? c.id + ".json" : (fs::path(config_dir()) / c.scene_file).string();
   if (c.scene_file.empty()) {
     run.resolved = c.document;
-    for (const std::string& o : c.overrides) apply_study_override(run.resolved, o);
+    for (const std::string& o : c.overrides) apply_override(run.resolved, o);
   } else {
     run.resolved = variant_json(path, c.overrides);
   }

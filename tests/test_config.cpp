@@ -375,8 +375,29 @@ TEST(ConfigOverride, UnknownPathRefused) {
                  "no such array");
   expect_refused([] { hvi::load_scene(default_scene, {"time.snapshots_us[3]=1"}); }, "time.snapshots_us[3]",
                  "out of range");
-  expect_refused([] { hvi::load_scene(default_scene, {"projectile.material.density_kg_m3=1"}); },
-                 "projectile.material", "not an object");
+  expect_refused([] { hvi::load_scene(default_scene, {"projectile.material.density_kg_m3=-1"}); },
+                 "projectile.material.density_kg_m3", "must be");
+  expect_refused([] { hvi::load_scene(default_scene, {"projectile.material.failur.x=1"}); },
+                 "projectile.material.failur", "unknown key");
+  expect_refused([] { hvi::load_scene(default_scene, {"projectile.material=nosuch", "projectile.material.x=1"}); },
+                 "projectile.material", "unknown material");
+  expect_refused([] { hvi::load_scene(default_scene, {"projectile.eos.x=1"}); }, "projectile.eos", "not an object");
+}
+
+// An override reaching into a material given by name edits an inline copy of its file, for that
+// part only: sweeps over material data need no copied files.
+TEST(ConfigOverride, MaterialFieldsOfANamedMaterial) {
+  json j = hvi::load_json_file(default_scene);
+  ASSERT_TRUE(j["projectile"]["material"].is_string());
+  const hvi::Scene before = hvi::scene_from_json(j);
+  hvi::apply_override(j, "projectile.material.failure.cockcroft_latham_wc_mpa=139");
+  ASSERT_TRUE(j["projectile"]["material"].is_object());
+  EXPECT_EQ(j["projectile"]["material"]["failure"]["cockcroft_latham_wc_mpa"], 139);
+  const hvi::Scene after = hvi::scene_from_json(j);
+  EXPECT_DOUBLE_EQ(after.parts[0].material.cockcroft_latham_wc, 139e6);
+  EXPECT_DOUBLE_EQ(after.parts[0].material.density, before.parts[0].material.density);  // the rest copied
+  EXPECT_EQ(after.parts[0].material_name, before.parts[0].material_name + " (edited)");
+  EXPECT_DOUBLE_EQ(after.parts[1].material.cockcroft_latham_wc, before.parts[1].material.cockcroft_latham_wc);
 }
 
 TEST(ConfigOverride, MalformedAssignmentsRefused) {

@@ -189,7 +189,7 @@ TEST(ConvergenceStudy, CsvAndJsonCarryErrorsAgainstExperimentFinestAndRichardson
 TEST(StudyVariants, MaterialFieldOverrideInlinesTheNamedMaterial) {
   const json resolved = variant_json(piekutowski_1283, {"projectile.material.density_kg_m3=7800"});
   ASSERT_TRUE(resolved["projectile"]["material"].is_object());
-  EXPECT_EQ(resolved["projectile"]["material"]["name"], "AA6061-T6");
+  EXPECT_EQ(resolved["projectile"]["material"]["name"], "aa6061-t6 (edited)");
   EXPECT_EQ(resolved["target"]["material"], "aa6061-t6");  // untouched
   const hvi::Scene scene = variant_scene(resolved, piekutowski_1283);
   EXPECT_DOUBLE_EQ(scene.parts[0].material.density, 7800.0);
