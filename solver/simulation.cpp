@@ -98,6 +98,7 @@ void Simulation::initialise() {
   for (int e = 0; e < ne; ++e)
     for (int n : elems_.nodes[e]) node_live_elems_[n]++;
   converted_by_part_.assign(scene_.parts.size(), {0.0, 0.0, 0.0});
+  impulse_.assign(scene_.parts.size(), PartImpulse{});
   contact_ = std::make_unique<PenaltyContact>(nodes_, elems_, static_cast<int>(scene_.parts.size()),
                                               scene_.solver.contact_penalty, scene_.solver.contact_damping,
                                               scene_.solver.contact_closing_fraction);
@@ -601,7 +602,7 @@ void Simulation::begin() {
     writer_ = std::make_unique<FieldWriter>(result_.hdf5_path, elems_.part.data(), elems_.size());
   }
   double ke = 0, pz = 0;
-  impulse_.assign(scene_.parts.size(), PartImpulse{});
+  for (PartImpulse& p : impulse_) p = PartImpulse{};
   for (int n = 0; n < nodes_.size(); ++n) {
     ke += nodes_.mass[n] * (nodes_.vr[n] * nodes_.vr[n] + nodes_.vz[n] * nodes_.vz[n]);
     pz += nodes_.mass[n] * nodes_.vz[n];
