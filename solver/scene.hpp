@@ -56,6 +56,7 @@ struct SolverSpec {
   double friction = 0.01;              // Coulomb coefficient of particle contact (static = dynamic)
   double particle_damping = 0.0;       // particle contact dashpot, fraction of critical damping
   double particle_penalty = 0.4;       // s of the particle springs, k = s m* / dt_first^2
+  int particles_per_element = 1;       // a converted element becomes n x n particles (1, 4 or 9; SPEC §1)
   double energy_error_limit = 0.05;    // a run whose energy error exceeds this stops with status error
   double erosion_dt_ratio = 0.05;      // with failure on: an element whose step falls below this fraction of
                                        // the initial element step converts to a particle

@@ -172,6 +172,10 @@ SolverSpec read_solver(ObjectReader r) {
   s.friction = r.number("friction", s.friction, ge_le(0, 1));
   s.particle_damping = r.number("particle_damping", s.particle_damping, ge_le(0, 1));
   s.particle_penalty = r.number("particle_penalty", s.particle_penalty, gt_le(0, 2));
+  s.particles_per_element = static_cast<int>(r.integer("particles_per_element", s.particles_per_element, 1, 9));
+  if (s.particles_per_element != 1 && s.particles_per_element != 4 && s.particles_per_element != 9)
+    throw ConfigError(r.field("particles_per_element"),
+                      "must be 1, 4 or 9 (n x n particles per element; got " + std::to_string(s.particles_per_element) + ")");
   s.energy_error_limit = r.number("energy_error_limit", s.energy_error_limit, gt_le(0, 1));
   s.erosion_dt_ratio = r.number("erosion_dt_ratio", s.erosion_dt_ratio, ge_le(0, 0.5));
   s.dt_collapse_ratio = r.number("dt_collapse_ratio", s.dt_collapse_ratio, gt_lt(0, 1));

@@ -23,6 +23,45 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // 3-5 steps, ~0.1 per step); beyond it the element converts.
 constexpr double kCrushPerStep = 0.25;
 
+// Where the particles of a converted element go (SPEC §1: one particle, "more if a scene asks"):
+// the quad mapped bilinearly from [-1, 1]^2 (element nodes at (-1,-1), (1,-1), (1,1), (-1,1)) and
+// cut into n x n equal parametric cells. Each cell gives its centroid (r = Int r dA / A), its area
+// and its share of the element's volume Int r dA, which is its share of the mass (the one-point
+// element's density is uniform). A folded or non-convex quad, or n = 1, gives the one cell.
+struct SubCell { double r, z, area, volume_fraction; };
+
+std::vector<SubCell> sub_cells(const double r[4], const double z[4], int n, double fallback_area) {
+  const QuadGeometry g = quad_geometry(r, z);
+  const bool positive = g.area > 0 && g.volume > 0;
+  if (n <= 1 || !positive || !quad_is_convex(r, z)) {
+    const double rc = positive ? g.volume / g.area : 0.25 * (r[0] + r[1] + r[2] + r[3]);
+    return {{rc, 0.25 * (z[0] + z[1] + z[2] + z[3]), g.area > 0 ? g.area : fallback_area, 1.0}};
+  }
+  auto map = [&](double xi, double eta, double& rr, double& zz) {
+    const double N[4] = {0.25 * (1 - xi) * (1 - eta), 0.25 * (1 + xi) * (1 - eta), 0.25 * (1 + xi) * (1 + eta),
+                         0.25 * (1 - xi) * (1 + eta)};
+    rr = zz = 0;
+    for (int i = 0; i < 4; ++i) { rr += N[i] * r[i]; zz += N[i] * z[i]; }
+  };
+  std::vector<SubCell> cells;
+  double total = 0;
+  for (int b = 0; b < n; ++b)
+    for (int a = 0; a < n; ++a) {
+      const double xi0 = -1 + 2.0 * a / n, xi1 = -1 + 2.0 * (a + 1) / n;
+      const double eta0 = -1 + 2.0 * b / n, eta1 = -1 + 2.0 * (b + 1) / n;
+      double sr[4], sz[4];
+      map(xi0, eta0, sr[0], sz[0]);
+      map(xi1, eta0, sr[1], sz[1]);
+      map(xi1, eta1, sr[2], sz[2]);
+      map(xi0, eta1, sr[3], sz[3]);
+      const QuadGeometry s = quad_geometry(sr, sz);
+      cells.push_back({s.volume / s.area, 0.25 * (sz[0] + sz[1] + sz[2] + sz[3]), s.area, s.volume});
+      total += s.volume;
+    }
+  for (SubCell& c : cells) c.volume_fraction /= total;
+  return cells;
+}
+
 std::string format(const char* fmt, double a, double b = 0, double c = 0) {
   char buf[256];
   std::snprintf(buf, sizeof buf, fmt, a, b, c);
@@ -34,6 +73,7 @@ Simulation::Simulation(const Scene& scene, const RunOptions& options) : scene_(s
   viscosity_.quadratic = scene.solver.bulk_viscosity_quadratic;
   viscosity_.linear = scene.solver.bulk_viscosity_linear;
   hourglass_kappa_ = scene.solver.hourglass_coefficient;
+  particle_split_ = scene.solver.particles_per_element == 9 ? 3 : scene.solver.particles_per_element == 4 ? 2 : 1;
   for (const auto& part : scene.parts) {
     PartModel m;
     m.eos = EosModel::from(part.material, part.eos);
@@ -264,7 +304,7 @@ void Simulation::convert_failed_elems() {
     // The particle takes the element's share of each node's momentum: its velocity is the mean of
     // the four node velocities, and momentum is conserved exactly. The kinetic energy the shares
     // had beyond that of the mean velocity is booked as "eroded" (SPEC §1 energy ledger).
-    double vr = 0, vz = 0, ke_shares = 0, rc = 0, zc = 0;
+    double vr = 0, vz = 0, ke_shares = 0;
     double r[4], z[4];
     for (int i = 0; i < 4; ++i) {
       const int n = nd[i];
@@ -273,38 +313,43 @@ void Simulation::convert_failed_elems() {
       ke_shares += 0.5 * share * (nodes_.vr[n] * nodes_.vr[n] + nodes_.vz[n] * nodes_.vz[n]);
       r[i] = nodes_.r[n];
       z[i] = nodes_.z[n];
-      zc += 0.25 * z[i];
     }
-    const QuadGeometry g = quad_geometry(r, z);
-    rc = g.area > 0 && g.volume > 0 ? g.volume / g.area : 0.25 * (r[0] + r[1] + r[2] + r[3]);
-    const double ke_particle = 0.5 * m * (vr * vr + vz * vz);
+    const double ke_particle = 0.5 * m * (vr * vr + vz * vz);  // every particle of it moves at (vr, vz)
     eroded_ += ke_shares - ke_particle;
     kinetic_ += ke_particle - ke_shares;
     internal_end_of_step_ -= elems_.energy[e];
     internal_ -= elems_.energy[e];
     particle_energy_ += elems_.energy[e];
 
-    P.r.push_back(rc);
-    P.z.push_back(zc);
-    P.vr.push_back(vr);
-    P.vz.push_back(vz);
-    P.fr.push_back(0.0);
-    P.fz.push_back(0.0);
-    P.mass.push_back(m);
-    // Nominal contact radius: half the cell's equivalent size sqrt(A), the largest disc that fits
-    // the cell it came from. It starts at zero ("to be fitted"): the particle contact fits it to
-    // the free space around it and lets it grow back to nominal (particle_contact.hpp).
-    const double area = g.area > 0 ? g.area : elems_.volume0[e] / std::max(rc, 1e-12);
-    P.nominal_radius.push_back(0.5 * std::sqrt(area));
-    P.radius.push_back(0.0);
-    P.energy.push_back(elems_.energy[e]);
-    P.temperature.push_back(elems_.temperature[e]);
-    P.part.push_back(elems_.part[e]);
-    P.mode.push_back(failed_mode_[k]);
-    P.element.push_back(e);
+    const double r_mean = 0.25 * (r[0] + r[1] + r[2] + r[3]);
+    const double fallback_area = elems_.volume0[e] / std::max(r_mean, 1e-12);  // a folded cell's size
+    const std::vector<SubCell> cells = sub_cells(r, z, particle_split_, fallback_area);
+    double element_area = 0;
+    for (const SubCell& c : cells) {
+      P.r.push_back(c.r);
+      P.z.push_back(c.z);
+      P.vr.push_back(vr);
+      P.vz.push_back(vz);
+      P.fr.push_back(0.0);
+      P.fz.push_back(0.0);
+      P.mass.push_back(m * c.volume_fraction);
+      // Nominal contact radius: half the cell's equivalent size sqrt(A), the largest disc that fits
+      // the cell it came from. It starts at zero ("to be fitted"): the particle contact fits it to
+      // the free space around it and lets it grow back to nominal (particle_contact.hpp).
+      P.nominal_radius.push_back(0.5 * std::sqrt(c.area));
+      P.radius.push_back(0.0);
+      P.energy.push_back(elems_.energy[e] * c.volume_fraction);
+      P.temperature.push_back(elems_.temperature[e]);
+      P.part.push_back(elems_.part[e]);
+      P.mode.push_back(failed_mode_[k]);
+      P.element.push_back(e);
+      element_area += c.area;
+    }
 
     elems_.alive[e] = 0;
-    particle_contact_->note_new_faces(rc, zc, 2.0 * std::sqrt(area));
+    double rc = 0, zc = 0;
+    for (const SubCell& c : cells) { rc += c.volume_fraction * c.r; zc += c.volume_fraction * c.z; }
+    particle_contact_->note_new_faces(rc, zc, 2.0 * std::sqrt(element_area));
     converted_by_part_[elems_.part[e]][static_cast<int>(failed_mode_[k])] += m;
     ++result_.converted_elements;
     if (failed_mode_[k] == FailureMode::none) ++result_.converted_by_distortion;

@@ -85,6 +85,7 @@ class Simulation {
   std::vector<PartModel> models_;
   ViscosityParams viscosity_;
   double hourglass_kappa_ = 0.1;
+  int particle_split_ = 1;  // particles per element along each of r and z (solver.particles_per_element = n^2)
   NodeStore nodes_;
   ElementStore elems_;
   ParticleStore particles_;

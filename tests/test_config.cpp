@@ -272,6 +272,8 @@ TEST(ConfigScene, OutOfRangeRefused) {
   expect_scene_refused([](json& s) { s["projectile"]["velocity_km_s"] = 31; }, "projectile.velocity_km_s",
                        "<= 30");
   expect_scene_refused([](json& s) { s["solver"]["cfl_safety"] = 1.0; }, "solver.cfl_safety", "<= 0.9");
+  expect_scene_refused([](json& s) { s["solver"]["particles_per_element"] = 2; }, "solver.particles_per_element",
+                       "must be 1, 4 or 9");
   expect_scene_refused([](json& s) { s["mesh"]["size_mm"] = 0; }, "mesh.size_mm", "> 0");
   expect_scene_refused([](json& s) { s["time"]["end_us"] = 0; }, "time.end_us", "> 0");
   expect_scene_refused(

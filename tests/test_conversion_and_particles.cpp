@@ -1,6 +1,8 @@
 // Tier 2 (conservation): element-to-particle conversion and particle contact.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -35,9 +37,15 @@ Totals totals(const Simulation& sim) {
 }  // namespace
 
 // SPEC §1 / issue 3: mass and linear momentum are conserved through conversion to 1e-10; the
-// kinetic energy the node shares lose is exactly what the ledger books as "eroded".
-TEST(Conversion, ConservesMassAndMomentumAndBooksErodedEnergy) {
+// kinetic energy the node shares lose is exactly what the ledger books as "eroded". With
+// solver.particles_per_element = n^2 ("more if a scene asks") each element becomes n^2 particles
+// inside its own cell, the same totals.
+class Conversion : public ::testing::TestWithParam<int> {};
+
+TEST_P(Conversion, ConservesMassAndMomentumAndBooksErodedEnergy) {
+  const int per_element = GetParam();
   Scene scene = test::blocks_scene("conversion", 1.0);
+  scene.solver.particles_per_element = per_element;
   auto flyer = block("flyer", 0, 2.0, 0.0, 2.0, 8, 8, EosKind::mie_gruneisen, StrengthKind::mjc);
   flyer.velocity_z = -1500.0;
   auto target = block("target", 0, 3.0, -2.0, -0.01, 12, 8, EosKind::mie_gruneisen, StrengthKind::mjc);
@@ -57,9 +65,27 @@ TEST(Conversion, ConservesMassAndMomentumAndBooksErodedEnergy) {
     if (std::abs(zc) < 0.6e-3) patch.push_back(e);
   }
   ASSERT_GT(patch.size(), 10u);
+  std::vector<std::array<double, 4>> boxes;  // r0, r1, z0, z1 of each patch element
+  for (int e : patch) {
+    std::array<double, 4> b{1e9, -1e9, 1e9, -1e9};
+    for (int n : sim.elements().nodes[e]) {
+      b[0] = std::min(b[0], sim.nodes().r[n]); b[1] = std::max(b[1], sim.nodes().r[n]);
+      b[2] = std::min(b[2], sim.nodes().z[n]); b[3] = std::max(b[3], sim.nodes().z[n]);
+    }
+    boxes.push_back(b);
+  }
   sim.convert_elements(patch);
   const Totals after = totals(sim);
-  EXPECT_EQ(sim.particles().size(), particles_before + static_cast<int>(patch.size()));
+  ASSERT_EQ(sim.particles().size(), particles_before + per_element * static_cast<int>(patch.size()));
+  for (std::size_t k = 0; k < patch.size(); ++k)
+    for (int j = 0; j < per_element; ++j) {
+      const int i = particles_before + static_cast<int>(k) * per_element + j;
+      EXPECT_EQ(sim.particles().element[i], patch[k]);
+      EXPECT_GE(sim.particles().r[i], boxes[k][0]);
+      EXPECT_LE(sim.particles().r[i], boxes[k][1]);
+      EXPECT_GE(sim.particles().z[i], boxes[k][2]);
+      EXPECT_LE(sim.particles().z[i], boxes[k][3]);
+    }
   EXPECT_NEAR(after.mass, before.mass, 1e-10 * before.mass);
   EXPECT_NEAR(after.momentum_z, before.momentum_z, 1e-10 * std::abs(before.momentum_z));
   const double eroded = (sim.finish_preview().energy.eroded - eroded_before) / (2 * M_PI);  // per radian
@@ -79,6 +105,8 @@ TEST(Conversion, ConservesMassAndMomentumAndBooksErodedEnergy) {
   EXPECT_LT(r.energy_error, 0.02);
   EXPECT_LT(r.momentum_error, 1e-10);
 }
+
+INSTANTIATE_TEST_SUITE_P(ParticlesPerElement, Conversion, ::testing::Values(1, 4, 9));
 
 namespace {
 
