@@ -24,7 +24,7 @@ namespace hvi {
 struct ParticleContactParams {
   double penalty_scale = 0.1;
   double friction = 0.01;
-  double damping_ratio = 0.0;
+  double damping_ratio = 1.0;  // SolverSpec::particle_damping
   double closing_fraction = 0.4;
 };
 

@@ -54,7 +54,11 @@ struct SolverSpec {
   double contact_closing_fraction = 0.4;  // no node closes more than this fraction of an element per step
   bool failure = true;                 // Cockcroft–Latham and temperature failure, conversion to particles
   double friction = 0.01;              // Coulomb coefficient of particle contact (static = dynamic)
-  double particle_damping = 0.0;       // particle contact dashpot, fraction of critical damping
+  // Particle contact dashpot, fraction of critical damping. Critical by default: a rigid particle
+  // stands for a fragment that a km/s impact shocks, deforms and melts, so its normal impact is
+  // inelastic (restitution ~0); undamped springs bounce it back elastically, which doubled the
+  // impulse on a Whipple rear wall (docs/studies/debris_rebound.md).
+  double particle_damping = 1.0;
   double particle_penalty = 0.4;       // s of the particle springs, k = s m* / dt_first^2
   int particles_per_element = 1;       // a converted element becomes n x n particles (1, 4 or 9; SPEC §1)
   double energy_error_limit = 0.05;    // a run whose energy error exceeds this stops with status error

@@ -169,6 +169,7 @@ TEST(ParticleContact, ParticleBouncesOffAFace) {
   ball.velocity_z = -200.0;
   auto plate = block("plate", 0.0, 4.0, -1.0, 0.0, 32, 8, EosKind::linear, StrengthKind::elastic);
   scene.parts = {ball, plate};
+  scene.solver.particle_damping = 0.0;  // an elastic contact: the spring alone, which must give back what it took
   Simulation sim(scene, {});
   sim.begin();
   sim.convert_elements({0});
