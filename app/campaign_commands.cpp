@@ -81,6 +81,7 @@ int command_campaign(const std::vector<std::string>& args) {
       if (c.id == id || input_hash(c.spec) != spec_hash) continue;
       std::string builds;
       for (const std::string& b : store.solver_builds_of(c.id)) builds += (builds.empty() ? "" : ", ") + b;
+      if (builds.empty()) continue;
       std::cerr << "campaign " << c.id << " has the same document, made by solver build " << builds
                 << "; this build is " << solver_build() << ", so its runs are not reused\n";
     }
