@@ -157,15 +157,7 @@ int run_and_report(const RunArgs& parsed, const hvi::Scene& scene, const nlohman
     std::fprintf(stderr, "t = %.4g/%.4g us\n", t * 1e6, end * 1e6);
   };
 
-  hvi::RunResult result;
-  try {
-    result = hvi::run(scene, options);
-  } catch (const std::exception& e) {
-    // hvi::run reports numerical failure as a result; an exception is a bug, still reported as a run.
-    result.status = "error";
-    result.error = std::string("solver exception: ") + e.what();
-    result.stop_reason = "exception";
-  }
+  const hvi::RunResult result = hvi::run(scene, options);  // never throws: failures are results
 
   const nlohmann::json summary = hvi::to_json(result);
   hvi::study::write_atomically(out_dir / "summary.json", summary.dump(2) + "\n");

@@ -189,15 +189,7 @@ void run_shot(Shot& shot) {
   write_atomically(shot.out_dir / "scene.json", shot.resolved.dump(2) + "\n");
   RunOptions options;
   if (shot.scene.output.hdf5 || shot.scene.output.pictures) options.output_dir = shot.out_dir.string();
-  try {
-    shot.result = hvi::run(shot.scene, options);
-  } catch (const std::exception& e) {
-    // hvi::run reports numerical failure as a result; an exception is a bug, still reported as a run.
-    shot.result = RunResult{};
-    shot.result.status = "error";
-    shot.result.error = std::string("solver exception: ") + e.what();
-    shot.result.stop_reason = "exception";
-  }
+  shot.result = hvi::run(shot.scene, options);  // never throws: failures are results
   shot.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   write_atomically(shot.out_dir / "summary.json", to_json(shot.result).dump(2) + "\n");
 }

@@ -17,8 +17,9 @@ struct RunOptions {
   std::function<bool()> cancelled;
 };
 
-// Runs one scene to its end (or until it stops with status "error"). Never throws for a numerical
-// failure: that is a result with status "error" and a reason.
+// Runs one scene to its end (or until it stops with status "error"). Never throws a std::exception:
+// a numerical failure, and any exception from the solver or from the options' callbacks, is a
+// result with status "error" and the reason (callers need no guard of their own).
 RunResult run(const Scene& scene, const RunOptions& options = {});
 
 }  // namespace hvi

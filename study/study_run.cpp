@@ -27,15 +27,7 @@ void execute(StudyRun& run) {
     const auto deadline = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(run.max_wall_s));
     options.cancelled = [deadline, &hit] { return hit = hit || Clock::now() > deadline; };
   }
-  try {
-    run.result = hvi::run(run.scene, options);
-  } catch (const std::exception& e) {
-    // hvi::run reports numerical failure as a result; an exception is a bug, still reported as a run.
-    run.result = RunResult{};
-    run.result.status = "error";
-    run.result.error = std::string("solver exception: ") + e.what();
-    run.result.stop_reason = "exception";
-  }
+  run.result = hvi::run(run.scene, options);  // never throws: failures are results
   run.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   run.hit_wall_bound = hit;
   if (hit) {
