@@ -12,7 +12,7 @@ namespace hvi {
 // Why an element is converted: a failure criterion, one of the safeguards that keep the mesh
 // integrable (issue 6: conversion rather than a crash), or a caller's request.
 enum class ConversionCause : std::uint8_t {
-  failure_criterion,  // Cockcroft–Latham or temperature (the FailureMode says which)
+  failure_criterion,  // Cockcroft–Latham, spall or temperature (the FailureMode says which)
   folded,  // a corner folded: the element cannot be integrated
   crushed,  // lost more than a quarter of its volume in one step
   small_step,  // its own step fell below solver.erosion_dt_ratio of the first
@@ -24,10 +24,6 @@ enum class ConversionCause : std::uint8_t {
 class FailedElements {
  public:
   void add(int element, FailureMode mode, ConversionCause cause) { entries_.push_back({element, mode, cause}); }
-  // add(), unless the element was the last one added (it already fails by a criterion this step).
-  void add_unless_last(int element, ConversionCause cause) {
-    if (entries_.empty() || entries_.back().element != element) add(element, FailureMode::none, cause);
-  }
   bool empty() const { return entries_.empty(); }
   void clear() { entries_.clear(); }
 

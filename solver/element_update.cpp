@@ -94,15 +94,14 @@ ElementUpdate update_elems(State& s, const ElementUpdateParams& params, double d
     internal += pu.energy;
 
     if (failure) {
-      // Cockcroft–Latham on the plastic strain of this step, then the criteria (failure.hpp).
+      // Cockcroft–Latham damage of this step (failure.hpp); the criteria read it after the update,
+      // averaged over the material length (failure_check.hpp).
       const double dp = mp.plastic_strain_increment;
       if (dp > 0.0 && model.cockcroft_latham_wc > 0.0) {
         const double s1 =
             largest_principal_stress(st.s_rr - pu.pressure, st.s_zz - pu.pressure, st.s_tt - pu.pressure, st.s_rz);
         if (s1 > 0.0) elems.damage[e] += cockcroft_latham_increment(s1, dp, model.cockcroft_latham_wc);
       }
-      if (const auto mode = failure_criterion(elems.damage[e], st.temperature, model.critical_temperature))
-        failed.add(e, *mode, ConversionCause::failure_criterion);
     }
 
     const double k = eos_bulk_stiffness(model.eos, mu, pu.energy / v0, pu.pressure);
@@ -113,7 +112,7 @@ ElementUpdate update_elems(State& s, const ElementUpdateParams& params, double d
       // A NaN speed would poison the next step's hourglass force, viscosity and time step, so the
       // element converts like a crushed one, or the run stops.
       if (failure) {
-        failed.add_unless_last(e, ConversionCause::no_sound_speed);
+        failed.add(e, FailureMode::none, ConversionCause::no_sound_speed);
         continue;
       }
       return {0.0, "element " + std::to_string(e) + " has no real sound speed" + printf_string(" (mu = %.3f)", mu) +
@@ -124,7 +123,7 @@ ElementUpdate update_elems(State& s, const ElementUpdateParams& params, double d
     if (failure && dt_e < params.erosion_dt) {
       // An element crushed so far that its own step would stall the run leaves the mesh as a
       // particle (LS-DYNA's TSMIN erosion; issue 6), counted with the distortion conversions.
-      failed.add_unless_last(e, ConversionCause::small_step);
+      failed.add(e, FailureMode::none, ConversionCause::small_step);
       continue;
     }
     dt_min = std::min(dt_min, dt_e);

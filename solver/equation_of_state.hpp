@@ -64,6 +64,13 @@ inline double eos_bulk_stiffness(const EosModel& eos, double mu, double energy_p
   return k > 0.1 * c.dA ? k : 0.1 * c.dA;  // floor keeps the step estimate finite in odd states
 }
 
+// Grüneisen parameter Gamma(mu) = (Gamma0 + a mu) / (1 + mu) of the Steinberg form, whose thermal
+// term (Gamma0 + a mu) E_v is rho Gamma e with E_v per initial volume; 0 for the linear EOS (no
+// thermal pressure).
+inline double eos_gruneisen(const EosModel& eos, double mu) {
+  return eos.kind == EosKind::mie_gruneisen ? (eos.gamma0 + eos.a * mu) / (1.0 + mu) : 0.0;
+}
+
 // Energy-consistent pressure update over one step (trapezoidal p dV work):
 //   E_new = E* - p_new dV / 2,  p_new = A + B E_new / V0   =>   p_new = (A + B E*/V0) / (1 + B dV / (2 V0))
 // E_star: energy (per radian) after deviatoric and viscous work and the old half of the p dV work.

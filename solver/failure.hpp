@@ -1,6 +1,6 @@
 #pragma once
-// Element failure (SPEC §1): Cockcroft–Latham damage or a critical temperature, whichever comes
-// first. Pure functions of a material point's stress and history, shared by every formulation.
+// Element failure (SPEC §1): Cockcroft–Latham damage, the spall (tensile pressure) limit or a
+// critical temperature, whichever comes first. Pure functions of a material point's stress and history, shared by every formulation.
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -22,10 +22,25 @@ inline double cockcroft_latham_increment(double sigma_1, double plastic_strain_i
   return sigma_1 > 0.0 ? sigma_1 * plastic_strain_increment / wc : 0.0;
 }
 
-// Which criterion fails the point now, if any: damage first, then temperature (SPEC §1).
-inline std::optional<FailureMode> failure_criterion(double damage, double temperature, double critical_temperature) {
-  if (damage >= 1.0) return FailureMode::cockcroft_latham;
-  if (temperature >= critical_temperature) return FailureMode::temperature;
+// The failure criteria read at a material point (SPEC §1), each already regularised over the
+// material length where the part has one (failure_check.hpp).
+struct FailureInputs {
+  double damage = 0;  // Cockcroft–Latham omega
+  double pressure = 0;  // Pa, positive in compression
+  double temperature = 0;  // K
+};
+
+struct FailureLimits {
+  double critical_temperature = 0;  // Tc, K
+  double spall_strength = 0;  // Pa; 0: no tensile limit
+};
+
+// Which criterion fails the point now, if any: damage first, then the tensile (spall) limit of the
+// equation of state, then temperature.
+inline std::optional<FailureMode> failure_criterion(const FailureInputs& in, const FailureLimits& limits) {
+  if (in.damage >= 1.0) return FailureMode::cockcroft_latham;
+  if (limits.spall_strength > 0.0 && in.pressure <= -limits.spall_strength) return FailureMode::spall;
+  if (in.temperature >= limits.critical_temperature) return FailureMode::temperature;
   return std::nullopt;
 }
 

@@ -47,6 +47,8 @@ Material material_from_json(const json& object, const std::string& field) {
 
   ObjectReader failure = r.object("failure");
   m.cockcroft_latham_wc = failure.number("cockcroft_latham_wc_mpa", gt_le(0, 1e6)) * 1e6;
+  m.spall_strength = failure.number("spall_strength_gpa", 0.0, ge_le(0, 1e3)) * 1e9;
+  m.regularisation_length = failure.number("regularisation_length_mm", 0.0, ge_le(0, 100)) * 1e-3;
   failure.finish();
 
   ObjectReader eos = r.object("mie_gruneisen");

@@ -3,12 +3,31 @@
 // loop): deviatoric stress by radial return (strength.hpp), the deviatoric and viscous work, then
 // pressure and energy to n+1 by the EOS (equation_of_state.hpp). Axisymmetric stress layout
 // (rr, zz, theta-theta, rz).
+#include <cmath>
+
 #include "axisymmetric_quad.hpp"
 #include "equation_of_state.hpp"
 #include "part_model.hpp"
 #include "strength.hpp"
 
 namespace hvi {
+
+// The temperature after the volume change of a step (issue 12; docs/studies/temperature_failure.md):
+// the Mie–Grüneisen temperature equation c_v dT = T dS - c_v Gamma T dV / V, whose entropy comes
+// from the plastic dissipation (strength.hpp adds chi sigma_eq dp / (rho c_p)) and from the shock,
+// which the bulk viscosity carries: -q dV / m. Integrated over the step as
+//   T_{n+1} = T* exp(-Gamma(mu_mid) dV / V_mid) + (-q dV) / (m c_v),
+// with T* the temperature after the plastic heating. Without it the temperature saw only plastic
+// work and no element of a 7 km/s impact ever reached Tc (isentropic compression heats, release
+// cools; the shock's q work is its Rankine–Hugoniot entropy). mu at n+1, dv = V_{n+1} - V_n.
+inline double shock_heated_temperature(const PartModel& model, double temperature, double mu, double q, double dv,
+                                       double rho, double v0) {
+  const double v_new = v0 / (1.0 + mu), v_old = v_new - dv;
+  const double mu_mid = 0.5 * (mu + (v0 / v_old - 1.0));
+  double t = temperature * std::exp(-eos_gruneisen(model.eos, mu_mid) * dv / (0.5 * (v_old + v_new)));
+  if (q > 0.0 && dv < 0.0 && model.specific_heat > 0.0) t += -q * dv / (rho * v_new * model.specific_heat);
+  return t;
+}
 
 struct MaterialPointUpdate {
   PressureUpdate eos;  // pressure and internal energy (per radian) at n+1
@@ -29,6 +48,7 @@ inline MaterialPointUpdate update_material_point(const PartModel& model, Deviato
   const double dev_power = 0.5 * ((s_rr0 + st.s_rr) * d.d_rr + (s_zz0 + st.s_zz) * d.d_zz + (s_tt0 + st.s_tt) * d.d_tt +
                                   2.0 * (s_rz0 + st.s_rz) * d.d_rz);
   const double e_star = energy + volume_half * dev_power * dt - 0.5 * pressure * dv - q * dv;
+  st.temperature = shock_heated_temperature(model, st.temperature, mu, q, dv, rho, v0);
   return {update_pressure(model.eos, mu, e_star, dv, v0), st.plastic_strain - plastic_strain_old};
 }
 

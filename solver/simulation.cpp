@@ -35,6 +35,7 @@ Simulation::Simulation(const Scene& scene, const RunOptions& options)
       energy_guard_{scene.solver.energy_error_limit, scene.solver.contact_penalty, scene.solver.particle_penalty,
                     scene.solver.cfl_safety},
       state_(initial_state(scene, element_update_.models)),
+      failure_check_(state_, element_update_.models),
       output_(scene, options.output_dir) {
   result_.elements = state_.elems.size();
   result_.nodes = state_.nodes.size();
@@ -109,6 +110,7 @@ bool Simulation::step() {
   wake_dormant_parts();
   const ElementUpdate update = update_elems(s, element_update_, dt, failed_);
   if (!update.ok()) return stop(update.error);
+  if (element_update_.failure) failure_check_.run(s, failed_);
   convert_failed_elements(s, conversion_, failed_);
 
   const StepChoice next =

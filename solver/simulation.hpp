@@ -11,6 +11,7 @@
 #include "conversion.hpp"
 #include "element_forces.hpp"
 #include "element_update.hpp"
+#include "failure_check.hpp"
 #include "guards.hpp"
 #include "outcome.hpp"
 #include "run_output.hpp"
@@ -51,6 +52,7 @@ class Simulation {
   EnergyGuardParams energy_guard_;
 
   State state_;
+  FailureCheck failure_check_;  // the failure criteria over each part's material length
   FailedElements failed_;  // elements that failed this step, converted after the update
   RunOutput output_;
   std::unique_ptr<OutcomeMonitor> outcome_;  // shield scenes only

@@ -33,7 +33,8 @@ struct NodeStore {
 };
 
 // How an element failed (SPEC §1: whichever criterion comes first).
-enum class FailureMode : std::uint8_t { none = 0, cockcroft_latham = 1, temperature = 2 };
+// How an element failed (SPEC §1): none for the conversion safeguards, else the criterion.
+enum class FailureMode : std::uint8_t { none = 0, cockcroft_latham = 1, temperature = 2, spall = 3 };
 
 struct ElementStore {
   std::vector<std::array<int, 4>> nodes;

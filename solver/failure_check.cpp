@@ -1,0 +1,38 @@
+#include "failure_check.hpp"
+
+#include "failure.hpp"
+
+namespace hvi {
+
+namespace {
+std::vector<double> lengths(const std::vector<PartModel>& models) {
+  std::vector<double> l;
+  for (const PartModel& m : models) l.push_back(m.regularisation_length);
+  return l;
+}
+}  // namespace
+
+FailureCheck::FailureCheck(const State& initial, const std::vector<PartModel>& models)
+    : models_(models), average_(initial, lengths(models)) {}
+
+void FailureCheck::run(State& s, FailedElements& failed) {
+  ElementStore& elems = s.elems;
+  const int ne = elems.size();
+  listed_.assign(ne, 0);
+  for (const FailedElements::Entry& entry : failed.entries()) listed_[entry.element] = 1;
+  const bool any_dormant = s.dormant.any();
+  for (int e = 0; e < ne; ++e) {
+    if (!elems.alive[e] || listed_[e]) continue;
+    if (any_dormant && s.dormant.asleep(elems.part[e])) continue;
+    const PartModel& model = models_[elems.part[e]];
+    FailureInputs in{elems.damage[e], elems.pressure[e], elems.temperature[e]};
+    if (average_.averages(e)) {
+      in.damage = average_.mean(elems.damage, e);
+      in.pressure = average_.mean_alive(elems.pressure, elems.alive, e);
+    }
+    if (const auto mode = failure_criterion(in, {model.critical_temperature, model.spall_strength}))
+      failed.add(e, *mode, ConversionCause::failure_criterion);
+  }
+}
+
+}  // namespace hvi

@@ -1,0 +1,32 @@
+#pragma once
+// Phase 4b of a cycle, after the element update: the failure criteria (failure.hpp) of every live
+// element, read through the non-local average of its part's material length (nonlocal_average.hpp)
+// once every element's damage and pressure are at n+1. Failed elements are listed for conversion
+// after any the update's safeguards listed.
+#include <cstdint>
+#include <vector>
+
+#include "conversion.hpp"
+#include "nonlocal_average.hpp"
+#include "part_model.hpp"
+#include "state.hpp"
+
+namespace hvi {
+
+class FailureCheck {
+ public:
+  FailureCheck() = default;
+  // Neighbourhoods from the state's reference geometry (the initial state).
+  FailureCheck(const State& initial, const std::vector<PartModel>& models);
+
+  void run(State& s, FailedElements& failed);
+
+  const NonlocalAverage& neighbourhoods() const { return average_; }
+
+ private:
+  std::vector<PartModel> models_;
+  NonlocalAverage average_;
+  std::vector<std::uint8_t> listed_;  // scratch: elements the update's safeguards already listed
+};
+
+}  // namespace hvi
