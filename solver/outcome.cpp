@@ -1,17 +1,26 @@
 #include "outcome.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
+#include <unordered_map>
 
 namespace hvi {
 
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-// Material must be this far beyond the wall's rear face (or below the plate body) to count as
-// having crossed or detached: a tenth of a millimetre, far above contact penetrations.
+constexpr double kNone = std::numeric_limits<double>::max();
+// A tenth of a millimetre, far above contact penetrations and round-off and below every element
+// size we use: material must be this far beyond the rear face to have crossed it, the plate body
+// this far from the axis to be open at all, and two pieces of loose wall material no farther apart
+// than this to be one piece.
 constexpr double kMargin = 0.1e-3;
+// Round-off allowed on the opening's diameter: a node the mesher places at 0.25 mm may read
+// 0.2499... mm, and must still open 0.5 mm.
+constexpr double kRoundOff = 1e-9;
 // The wall must stay quiet this long after its kinetic energy peaked before it counts as settled.
 constexpr double kSettleTime = 2e-6;
 
@@ -19,6 +28,251 @@ int part_index(const Scene& scene, const std::string& name) {
   for (std::size_t i = 0; i < scene.parts.size(); ++i)
     if (scene.parts[i].name == name) return static_cast<int>(i);
   return -1;
+}
+
+// An element's centroid and its mean axial velocity (means of its four nodes).
+struct Centroid {
+  double r = 0, z = 0, vz = 0;
+};
+Centroid centroid(const NodeStore& nodes, const std::array<int, 4>& quad) {
+  Centroid c;
+  for (int n : quad) {
+    c.r += 0.25 * nodes.r[n];
+    c.z += 0.25 * nodes.z[n];
+    c.vz += 0.25 * nodes.vz[n];
+  }
+  return c;
+}
+
+// Half an element's size, as the largest distance from its centroid to a node: it covers the
+// element's whole extent, sheared or stretched as a loose fragment may be.
+double half_size(const NodeStore& nodes, const std::array<int, 4>& quad, const Centroid& c) {
+  double d = 0;
+  for (int n : quad) d = std::max(d, std::hypot(nodes.r[n] - c.r, nodes.z[n] - c.z));
+  return d;
+}
+
+// The plate body now: its nearest approach to the axis (the opening's radius), its lowest point
+// and that point's axial velocity (the bulge's tip), and its kinetic energy.
+struct BodyShape {
+  double min_r = kNone, min_z = kNone;  // kNone: nothing of the wall is held any more
+  double rear_vz = 0;
+  double kinetic_energy = 0;  // per radian
+  bool exists() const { return min_r < kNone; }
+};
+BodyShape body_shape(const State& s, const std::vector<char>& body) {
+  const NodeStore& nodes = s.nodes;
+  std::vector<char> body_node(nodes.size(), 0);
+  for (int e = 0; e < s.elems.size(); ++e)
+    if (body[e])
+      for (int n : s.elems.nodes[e]) body_node[n] = 1;
+  BodyShape b;
+  for (int n = 0; n < nodes.size(); ++n) {
+    if (!body_node[n]) continue;
+    b.min_r = std::min(b.min_r, nodes.r[n]);
+    if (nodes.z[n] < b.min_z) {
+      b.min_z = nodes.z[n];
+      b.rear_vz = nodes.vz[n];
+    }
+    b.kinetic_energy += 0.5 * nodes.mass[n] * (nodes.vr[n] * nodes.vr[n] + nodes.vz[n] * nodes.vz[n]);
+  }
+  return b;
+}
+
+// Material of other parts (particles, element centroids) beyond the rear face inside the opening's
+// radius: it came through the opening (SPEC §5 "any material passing its rear face through such a
+// hole"), whatever the opening's size. Its mass, count and deepest point; nullopt if none.
+std::optional<OutcomeEvidence> material_through_opening(const Scene& scene, const State& s, int wall, double rear,
+                                                        double opening_r) {
+  OutcomeEvidence ev;
+  double deepest = rear - kMargin;
+  auto consider = [&](double r, double z, double m, int part) {
+    if (part == wall || z >= rear - kMargin || r >= opening_r) return;
+    ev.mass_g += kTwoPi * m * 1e3;
+    ++ev.count;
+    if (z < deepest) {
+      deepest = z;
+      ev.r_mm = r * 1e3;
+      ev.z_mm = z * 1e3;
+      ev.material = scene.parts[part].name;
+    }
+  };
+  const ParticleStore& particles = s.particles;
+  for (int i = 0; i < particles.size(); ++i)
+    consider(particles.r[i], particles.z[i], particles.mass[i], particles.part[i]);
+  const ElementStore& elems = s.elems;
+  for (int e = 0; e < elems.size(); ++e) {
+    if (!elems.alive[e] || elems.part[e] == wall) continue;
+    const Centroid c = centroid(s.nodes, elems.nodes[e]);
+    consider(c.r, c.z, elems.mass[e], elems.part[e]);
+  }
+  if (ev.count == 0) return {};
+  ev.criterion = "material passed the wall's rear face through a hole";
+  return ev;
+}
+
+// SPEC §5 perforation of a wall whose plate body has come off the axis: material has passed the
+// rear face through the opening, or the opening itself is a through-hole of at least
+// classify.min_hole_diameter (docs/measurements.md gives the reasons for both).
+std::optional<OutcomeEvidence> perforation(const Scene& scene, const State& s, int wall, double rear,
+                                           double opening_r) {
+  std::optional<OutcomeEvidence> ev = material_through_opening(scene, s, wall, rear, opening_r);
+  if (!ev && 2.0 * opening_r + kRoundOff >= scene.classify.min_hole_diameter) {
+    ev = OutcomeEvidence{};
+    ev->criterion = "hole through the wall's thickness";
+    ev->material = scene.parts[wall].name;
+    ev->r_mm = opening_r * 1e3;
+    ev->z_mm = rear * 1e3;
+  }
+  if (ev) ev->hole_diameter_mm = 2e3 * opening_r;
+  return ev;
+}
+
+// Union-find over the loose wall material, so that touching bits make one piece.
+class DisjointSets {
+ public:
+  int add() {
+    parent_.push_back(static_cast<int>(parent_.size()));
+    return parent_.back();
+  }
+  int find(int i) {
+    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
+    return i;
+  }
+  void unite(int a, int b) { parent_[find(a)] = find(b); }
+
+ private:
+  std::vector<int> parent_;
+};
+
+// One bit of loose wall material: a particle or an element fragment.
+struct LooseBit {
+  double r, z, vz, mass;  // mass per radian
+  double extent;  // a particle's nominal radius, an element's half size
+  bool particle;
+};
+
+// The wall's loose material: its element fragments not in the plate body and its particles (only
+// those of fractured elements when classify.spall_needs_fracture). An element converted because it
+// folded, was crushed or stalled the step (FailureMode::none) is a numerical removal, not a
+// fracture; at the free rear face of a 4.4 mm plate such removals were the whole "spall" of
+// 0.5 mm projectiles at every velocity. Every other mode is a fracture, whatever criterion it
+// names. Element fragments sharing a node are joined into one set.
+std::vector<LooseBit> loose_wall_bits(const Scene& scene, const State& s, int wall, const std::vector<char>& body,
+                                      DisjointSets& sets) {
+  const NodeStore& nodes = s.nodes;
+  const ElementStore& elems = s.elems;
+  const ParticleStore& particles = s.particles;
+  std::vector<LooseBit> bits;
+  std::vector<int> node_bit(nodes.size(), -1);
+  for (int e = 0; e < elems.size(); ++e) {
+    if (!elems.alive[e] || elems.part[e] != wall || body[e]) continue;
+    const Centroid c = centroid(nodes, elems.nodes[e]);
+    const int bit = sets.add();
+    bits.push_back({c.r, c.z, c.vz, elems.mass[e], half_size(nodes, elems.nodes[e], c), false});
+    for (int n : elems.nodes[e]) {
+      if (node_bit[n] < 0) node_bit[n] = bit;
+      else sets.unite(node_bit[n], bit);
+    }
+  }
+  for (int i = 0; i < particles.size(); ++i) {
+    if (particles.part[i] != wall) continue;
+    if (scene.classify.spall_needs_fracture && particles.mode[i] == FailureMode::none) continue;
+    sets.add();
+    // The nominal radius, not the contact radius: that one starts at zero on conversion and is
+    // fitted to the free space around the particle, while the nominal one is the particle's own
+    // share of its element (half its cell's size), so neighbours from one element or from adjacent
+    // elements touch.
+    bits.push_back(
+        {particles.r[i], particles.z[i], particles.vz[i], particles.mass[i], particles.nominal_radius[i], true});
+  }
+  return bits;
+}
+
+// Joins each particle to every particle or element fragment it touches: centre-to-centre distance
+// (an element's centroid) at most the two extents plus the margin. Elements join only through
+// shared nodes (loose_wall_bits). A uniform grid of cells as wide as the longest reach keeps this
+// to the neighbouring cells.
+void join_touching_bits(const std::vector<LooseBit>& bits, DisjointSets& sets) {
+  double max_extent = 0;
+  for (const LooseBit& b : bits) max_extent = std::max(max_extent, b.extent);
+  const double cell = 2.0 * max_extent + kMargin;
+  auto cell_of = [&](double x) { return static_cast<std::int64_t>(std::floor(x / cell)); };
+  auto key = [](std::int64_t i, std::int64_t j) { return (i << 32) ^ (j & 0xffffffff); };
+  std::unordered_map<std::int64_t, std::vector<int>> grid;
+  for (int b = 0; b < static_cast<int>(bits.size()); ++b)
+    grid[key(cell_of(bits[b].r), cell_of(bits[b].z))].push_back(b);
+  for (int a = 0; a < static_cast<int>(bits.size()); ++a) {
+    if (!bits[a].particle) continue;
+    const std::int64_t ir = cell_of(bits[a].r), iz = cell_of(bits[a].z);
+    for (std::int64_t dr = -1; dr <= 1; ++dr)
+      for (std::int64_t dz = -1; dz <= 1; ++dz) {
+        const auto found = grid.find(key(ir + dr, iz + dz));
+        if (found == grid.end()) continue;
+        for (int b : found->second) {
+          if (bits[b].particle && b <= a) continue;  // each particle pair once
+          const double reach = bits[a].extent + bits[b].extent + kMargin;
+          if (std::hypot(bits[a].r - bits[b].r, bits[a].z - bits[b].z) <= reach) sets.unite(a, b);
+        }
+      }
+  }
+}
+
+// A piece of loose wall material: its mass, mass-weighted axial position and velocity, and its
+// farthest bit beyond the face.
+struct Piece {
+  double mass = 0, mz = 0, mvz = 0;  // per radian; mz, mvz: sums of m z and m vz
+  int count = 0;
+  double far_r = 0, far_z = kNone;
+  double z() const { return mz / mass; }
+  double vz() const { return mvz / mass; }
+};
+
+std::vector<Piece> loose_wall_pieces(const Scene& scene, const State& s, int wall, const std::vector<char>& body) {
+  DisjointSets sets;
+  const std::vector<LooseBit> bits = loose_wall_bits(scene, s, wall, body, sets);
+  join_touching_bits(bits, sets);
+  std::vector<int> piece_of(bits.size(), -1);
+  std::vector<Piece> pieces;
+  for (int b = 0; b < static_cast<int>(bits.size()); ++b) {
+    const int root = sets.find(b);
+    if (piece_of[root] < 0) {
+      piece_of[root] = static_cast<int>(pieces.size());
+      pieces.emplace_back();
+    }
+    Piece& p = pieces[piece_of[root]];
+    const LooseBit& bit = bits[b];
+    p.mass += bit.mass;
+    p.mz += bit.mass * bit.z;
+    p.mvz += bit.mass * bit.vz;
+    ++p.count;
+    if (bit.z < p.far_z) {
+      p.far_r = bit.r;
+      p.far_z = bit.z;
+    }
+  }
+  return pieces;
+}
+
+// SPEC §5 spall: the heaviest piece of loose wall material whose centre is more than
+// classify.spall_gap beyond the rear face, that moves away from it faster than the face itself, and
+// that weighs at least classify.min_spall_mass (full ring). nullopt if there is none.
+std::optional<OutcomeEvidence> detached_spall(const Scene& scene, const std::vector<Piece>& pieces, double rear,
+                                              double rear_vz) {
+  const Piece* heaviest = nullptr;
+  for (const Piece& p : pieces) {
+    if (p.z() >= rear - scene.classify.spall_gap || p.vz() >= std::min(0.0, rear_vz)) continue;
+    if (kTwoPi * p.mass < scene.classify.min_spall_mass) continue;
+    if (!heaviest || p.mass > heaviest->mass) heaviest = &p;
+  }
+  if (!heaviest) return {};
+  OutcomeEvidence ev;
+  ev.criterion = "wall material detached from its rear face, moving away";
+  ev.mass_g = kTwoPi * heaviest->mass * 1e3;
+  ev.count = heaviest->count;
+  ev.r_mm = heaviest->far_r * 1e3;
+  ev.z_mm = heaviest->far_z * 1e3;
+  return ev;
 }
 }  // namespace
 
@@ -52,141 +306,43 @@ std::vector<char> plate_body(const Scene& scene, const State& s, int part) {
   return in_plate;
 }
 
-OutcomeMonitor::OutcomeMonitor(const Scene& scene, const State& s) : scene_(scene) {
+OutcomeMonitor::OutcomeMonitor(const Scene& scene, const State&) : scene_(scene) {
   wall_ = part_index(scene, scene.classify.wall);
   if (wall_ >= 0) rear_z0_ = scene.parts[wall_].front_z - scene.parts[wall_].thickness;
-  const int projectile = part_index(scene, "projectile");
-  const ElementStore& elems = s.elems;
-  for (int e = 0; e < elems.size(); ++e)
-    if (elems.part[e] == projectile) projectile_mass_g_ += kTwoPi * elems.mass[e] * 1e3;
 }
 
 std::optional<StopReason> OutcomeMonitor::check(const State& s) {
   if (wall_ < 0) return {};
-  const Scene& scene = scene_;
-  const NodeStore& nodes = s.nodes;
-  const ElementStore& elems = s.elems;
-  const ParticleStore& particles = s.particles;
   const double t_us = (s.t - s.t_impact) * 1e6;
-  const std::vector<char> body = plate_body(scene, s, wall_);
-
-  // The plate body: its lowest point, whether it still reaches the axis, its kinetic energy.
-  std::vector<char> body_node(nodes.size(), 0);
-  for (int e = 0; e < elems.size(); ++e)
-    if (body[e])
-      for (int n : elems.nodes[e]) body_node[n] = 1;
-  double body_min_r = std::numeric_limits<double>::max(), body_min_z = std::numeric_limits<double>::max(), ke = 0;
-  double rear_vz = 0;  // axial velocity of the body's lowest point (the bulge's tip)
-  for (int n = 0; n < nodes.size(); ++n) {
-    if (!body_node[n]) continue;
-    body_min_r = std::min(body_min_r, nodes.r[n]);
-    if (nodes.z[n] < body_min_z) {
-      body_min_z = nodes.z[n];
-      rear_vz = nodes.vz[n];
-    }
-    ke += 0.5 * nodes.mass[n] * (nodes.vr[n] * nodes.vr[n] + nodes.vz[n] * nodes.vz[n]);
-  }
-  if (ke > peak_wall_ke_) {
-    peak_wall_ke_ = ke;
+  const std::vector<char> body = plate_body(scene_, s, wall_);
+  const BodyShape shape = body_shape(s, body);
+  if (shape.kinetic_energy > peak_wall_ke_) {
+    peak_wall_ke_ = shape.kinetic_energy;
     peak_time_ = s.t;
   }
-  const double rear = std::min(rear_z0_, body_min_z);  // the rear face, bulged or not
-  if (body_min_r < std::numeric_limits<double>::max()) last_opening_r_ = body_min_r;
+  const double rear = std::min(rear_z0_, shape.min_z);  // the rear face, bulged or not
+  if (shape.exists()) last_opening_r_ = shape.min_r;
 
-  // A hole through the wall: the plate body no longer reaches the axis (normal impact: the hole
-  // is centred on it). Only then can material have passed through.
-  const double min_hole_r = std::max(kMargin, scene.classify.min_hole_radius_elements * scene.mesh.size);
-  const bool hole = body_min_r > min_hole_r && body_min_r < std::numeric_limits<double>::max();
-  if (!perforation_ && hole) {
-    // (1) material of other parts beyond the rear face, inside the hole's radius: it came through.
-    OutcomeEvidence ev;
-    double deepest = rear - kMargin;
-    auto consider = [&](double r, double z, double m, int part) {
-      if (part == wall_ || z >= rear - kMargin || r >= body_min_r) return;
-      ev.mass_g += kTwoPi * m * 1e3;
-      ++ev.count;
-      if (z < deepest) {
-        deepest = z;
-        ev.r_mm = r * 1e3;
-        ev.z_mm = z * 1e3;
-        ev.material = scene.parts[part].name;
-      }
-    };
-    for (int i = 0; i < particles.size(); ++i)
-      consider(particles.r[i], particles.z[i], particles.mass[i], particles.part[i]);
-    for (int e = 0; e < elems.size(); ++e) {
-      if (!elems.alive[e] || elems.part[e] == wall_) continue;
-      double r = 0, z = 0;
-      for (int n : elems.nodes[e]) {
-        r += 0.25 * nodes.r[n];
-        z += 0.25 * nodes.z[n];
-      }
-      consider(r, z, elems.mass[e], elems.part[e]);
-    }
-    if (ev.count > 0) {
-      ev.criterion = "material passed the wall's rear face through a hole";
-      ev.time_us = t_us;
-      perforation_ = ev;
-    } else {
-      // (2) the hole itself: through the wall's whole thickness.
-      OutcomeEvidence hole;
-      hole.criterion = "hole through the wall's thickness";
-      hole.material = scene.parts[wall_].name;
-      hole.hole_diameter_mm = 2e3 * body_min_r;
-      hole.r_mm = body_min_r * 1e3;
-      hole.z_mm = rear * 1e3;
-      hole.time_us = t_us;
-      perforation_ = hole;
-    }
-    perforation_->hole_diameter_mm = 2e3 * body_min_r;
+  // Only once the plate body has come off the axis (normal impact: an opening is centred on it)
+  // can the wall be perforated.
+  if (!perforation_ && shape.exists() && shape.min_r > kMargin) {
+    perforation_ = perforation(scene_, s, wall_, rear, shape.min_r);
+    if (perforation_) perforation_->time_us = t_us;
   }
-
   if (!spall_) {
-    // Wall material that has left the plate body beyond its rear face and moves away from it
-    // faster than the face itself. Its centre must be a whole element beyond the face: a rear-face
-    // element that has just converted sits half an element out at its centroid, which is not yet
-    // a detachment, and only material that keeps separating gets that far.
-    const double gap = std::max(kMargin, scene.mesh.size);
-    OutcomeEvidence ev;
-    auto consider = [&](double r, double z, double vz, double m) {
-      if (z >= rear - gap || vz >= std::min(0.0, rear_vz)) return;
-      ev.mass_g += kTwoPi * m * 1e3;
-      if (ev.count++ == 0 || z < ev.z_mm * 1e-3) {
-        ev.r_mm = r * 1e3;
-        ev.z_mm = z * 1e3;
-      }
-    };
-    // Particles count when their element fractured (Cockcroft–Latham or temperature): an element
-    // converted because it folded or stalled the step (mode none) is a numerical removal, and at a
-    // free rear face those were the whole of the "spall" of 0.5 mm projectiles on 4.4 mm plates.
-    for (int i = 0; i < particles.size(); ++i)
-      if (particles.part[i] == wall_ &&
-          (!scene.classify.spall_needs_fracture || particles.mode[i] != FailureMode::none))
-        consider(particles.r[i], particles.z[i], particles.vz[i], particles.mass[i]);
-    for (int e = 0; e < elems.size(); ++e) {
-      if (!elems.alive[e] || elems.part[e] != wall_ || body[e]) continue;
-      double r = 0, z = 0, vz = 0;
-      for (int n : elems.nodes[e]) {
-        r += 0.25 * nodes.r[n];
-        z += 0.25 * nodes.z[n];
-        vz += 0.25 * nodes.vz[n];
-      }
-      consider(r, z, vz, elems.mass[e]);
-    }
-    if (ev.count >= scene.classify.min_spall_pieces &&
-        ev.mass_g >= scene.classify.min_spall_mass_fraction * projectile_mass_g_) {
-      ev.criterion = "wall material detached from its rear face, moving away";
-      ev.material = scene.parts[wall_].name;
-      ev.time_us = t_us;
-      spall_ = ev;
+    spall_ = detached_spall(scene_, loose_wall_pieces(scene_, s, wall_, body), rear, shape.rear_vz);
+    if (spall_) {
+      spall_->material = scene_.parts[wall_].name;
+      spall_->time_us = t_us;
     }
   }
 
-  if (!scene.classify.stop_when_decided) return {};
+  if (!scene_.classify.stop_when_decided) return {};
   if (perforation_) return StopReason::perforation;
   // Settled: the wall was hit, and its kinetic energy has decayed to a small fraction of its peak
   // for a while (SPEC §5: "the rear wall's kinetic energy has decayed").
-  if (peak_wall_ke_ > 0 && ke < scene.classify.settled_fraction * peak_wall_ke_ && s.t - peak_time_ > kSettleTime)
+  if (peak_wall_ke_ > 0 && shape.kinetic_energy < scene_.classify.settled_fraction * peak_wall_ke_ &&
+      s.t - peak_time_ > kSettleTime)
     return StopReason::wall_settled;
   return {};
 }
@@ -201,7 +357,8 @@ std::optional<OutcomeEvidence> OutcomeMonitor::evidence() const {
   if (perforation_) return perforation_;
   if (!spall_) return spall_;
   // A spalled wall's evidence also says how open it was at the end: 0 if the plate still reaches
-  // the axis, else the diameter of an opening below the perforation threshold.
+  // the axis, else the diameter of an opening that was no perforation (narrower than
+  // classify.min_hole_diameter, and nothing passed through it).
   OutcomeEvidence e = *spall_;
   e.hole_diameter_mm = 2e3 * last_opening_r_;
   return e;

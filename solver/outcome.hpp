@@ -31,10 +31,9 @@ class OutcomeMonitor {
   const Scene& scene_;
   int wall_ = -1;
   double rear_z0_ = 0;  // initial rear face
-  double projectile_mass_g_ = 0;
   double peak_wall_ke_ = 0, peak_time_ = 0;
   // The plate body's smallest radius at the last check: 0 while it reaches the axis, otherwise an
-  // opening smaller than the perforation threshold (a larger one is a perforation).
+  // opening that is not (yet) a perforation.
   double last_opening_r_ = 0;
   std::optional<OutcomeEvidence> perforation_, spall_;
 };

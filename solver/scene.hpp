@@ -84,13 +84,11 @@ struct ClassifySpec {
   bool stop_when_decided = true;  // stop once perforation is seen or the wall has settled
   double check_interval = 0.25e-6;
   double settled_fraction = 0.02;  // wall settled: its kinetic energy below this fraction of its peak
-  // Resolution thresholds (docs/measurements.md): a hole counts once its radius spans this many
-  // elements (the rings nearest the axis, whose volume vanishes with r, erode into a channel the
-  // mesh does not resolve), and detached
-  // material counts as spall once its mass reaches this fraction of the projectile's.
-  double min_hole_radius_elements = 4.0;
-  double min_spall_mass_fraction = 0.01;
-  int min_spall_pieces = 2;  // detached spall is at least this many elements' material (one is below resolution)
+  // Physical thresholds of the verdict, the same on every mesh (SPEC §5; their reasons are in
+  // docs/measurements.md, fixed before any score was looked at).
+  double min_hole_diameter = 0.5e-3;  // m: a through-hole this wide (or wider) is a perforation
+  double min_spall_mass = 1.0e-6;  // kg (full ring): a detached piece this heavy (or heavier) is spall
+  double spall_gap = 0.5e-3;  // m: a piece's centre must be farther than this beyond the rear face
   bool spall_needs_fracture = true;  // spall particles must come from fractured elements, not distortion
 };
 

@@ -14,6 +14,7 @@ using nlohmann::json;
 constexpr double mm = 1e-3;
 constexpr double us = 1e-6;
 constexpr double km_s = 1e3;
+constexpr double mg = 1e-6;  // kg
 
 // ---- --set overrides ------------------------------------------------------------------------
 
@@ -207,6 +208,24 @@ TimeSpec read_time(ObjectReader r, bool can_impact, double run_start_us) {
   return t;
 }
 
+// The verdict's former thresholds, counted in elements or relative to the projectile, replaced by
+// physical ones that are the same on every mesh and every shot (SPEC §5): a scene still giving one
+// is refused with its replacement named, rather than as a mere unknown key.
+void refuse_retired_classify_keys(const ObjectReader& c) {
+  static const struct {
+    const char* key;
+    const char* replacement;
+  } retired[] = {
+      {"min_hole_radius_elements", "classify.min_hole_diameter_mm (a through-hole's diameter in mm, default 0.5)"},
+      {"min_spall_mass_fraction", "classify.min_spall_mass_mg (a detached piece's mass in mg, default 1)"},
+      {"min_spall_pieces", "classify.min_spall_mass_mg (one detached piece of at least 1 mg is spall)"},
+  };
+  for (const auto& r : retired)
+    if (c.has(r.key))
+      throw ConfigError(c.field(r.key), std::string("is no longer read; replaced by ") + r.replacement +
+                                            ", the same on every mesh (docs/measurements.md)");
+}
+
 }  // namespace
 
 void apply_override(json& root, const std::string& assignment) {
@@ -317,12 +336,12 @@ Scene scene_from_json(const json& root, const std::string& default_name) {
     scene.classify.check_interval =
         c.number("check_interval_us", scene.classify.check_interval / us, gt_le(0.01, 100)) * us;
     scene.classify.settled_fraction = c.number("settled_fraction", scene.classify.settled_fraction, gt_le(0, 0.5));
-    scene.classify.min_hole_radius_elements =
-        c.number("min_hole_radius_elements", scene.classify.min_hole_radius_elements, ge_le(0, 100));
-    scene.classify.min_spall_mass_fraction =
-        c.number("min_spall_mass_fraction", scene.classify.min_spall_mass_fraction, ge_le(0, 1));
-    scene.classify.min_spall_pieces =
-        static_cast<int>(c.integer("min_spall_pieces", scene.classify.min_spall_pieces, 1, 1000));
+    scene.classify.min_hole_diameter =
+        c.number("min_hole_diameter_mm", scene.classify.min_hole_diameter / mm, gt_le(0, 1000)) * mm;
+    scene.classify.min_spall_mass =
+        c.number("min_spall_mass_mg", scene.classify.min_spall_mass / mg, gt_le(0, 1e6)) * mg;
+    scene.classify.spall_gap = c.number("spall_gap_mm", scene.classify.spall_gap / mm, gt_le(0, 1000)) * mm;
+    refuse_retired_classify_keys(c);
     scene.classify.spall_needs_fracture = c.boolean("spall_needs_fracture", scene.classify.spall_needs_fracture);
     c.finish();
   }

@@ -284,6 +284,31 @@ TEST(ConfigScene, NonFiniteNumbersRefused) {
                        "finite");
 }
 
+// The verdict's thresholds are physical (SPEC §5): read in mm and mg, positive and finite; the
+// element-counted ones they replaced are refused with their replacement named.
+TEST(ConfigScene, ClassifyThresholdsArePhysical) {
+  const hvi::Scene s = hvi::load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/monolithic.json",
+                                       {"classify.min_hole_diameter_mm=0.75", "classify.spall_gap_mm=0.3"});
+  EXPECT_DOUBLE_EQ(s.classify.min_hole_diameter, 0.75e-3);
+  EXPECT_DOUBLE_EQ(s.classify.min_spall_mass, 1.0e-6);  // default: 1 mg
+  EXPECT_DOUBLE_EQ(s.classify.spall_gap, 0.3e-3);
+  const hvi::ClassifySpec defaults;
+  EXPECT_DOUBLE_EQ(defaults.min_hole_diameter, 0.5e-3);
+  EXPECT_DOUBLE_EQ(defaults.spall_gap, 0.5e-3);
+
+  expect_scene_refused([](json& s) { s["classify"]["min_hole_diameter_mm"] = 0; }, "classify.min_hole_diameter_mm",
+                       "> 0");
+  expect_scene_refused([](json& s) { s["classify"]["min_spall_mass_mg"] = -1; }, "classify.min_spall_mass_mg", "> 0");
+  expect_scene_refused([](json& s) { s["classify"]["spall_gap_mm"] = std::nan(""); }, "classify.spall_gap_mm",
+                       "finite");
+  expect_scene_refused([](json& s) { s["classify"]["min_hole_radius_elements"] = 4; },
+                       "classify.min_hole_radius_elements", "replaced by classify.min_hole_diameter_mm");
+  expect_scene_refused([](json& s) { s["classify"]["min_spall_mass_fraction"] = 0.01; },
+                       "classify.min_spall_mass_fraction", "replaced by classify.min_spall_mass_mg");
+  expect_scene_refused([](json& s) { s["classify"]["min_spall_pieces"] = 2; }, "classify.min_spall_pieces",
+                       "replaced by classify.min_spall_mass_mg");
+}
+
 TEST(ConfigScene, StructuralRulesEnforced) {
   expect_scene_refused([](json& s) { s.erase("target"); }, "time.relative_to", "needs both a projectile and a target");
   expect_scene_refused([](json& s) { s["formulation"] = "3d"; }, "formulation", "not yet supported");
