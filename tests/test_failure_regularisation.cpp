@@ -1,0 +1,165 @@
+// Tier 1: the pieces of mesh-objective fracture (issue 12) at a material point and on a mesh —
+// the non-local window's weights and means (nonlocal_average.hpp), the failure criteria with the
+// spall limit (failure.hpp), and the shock heating of the temperature (material_point.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "failure.hpp"
+#include "material_point.hpp"
+#include "nonlocal_average.hpp"
+#include "part_model.hpp"
+#include "scene_io.hpp"
+#include "simulation.hpp"
+
+using namespace hvi;
+
+namespace {
+
+constexpr double mm = 1e-3;
+
+Scene plate_scene(double h_mm) {
+  return load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/monolithic.json",
+                    {"mesh.size_mm=" + std::to_string(h_mm), "projectile.velocity_km_s=0.001", "output.pictures=false",
+                     "output.hdf5=false"});
+}
+
+int part_of(const Scene& scene, const std::string& name) {
+  for (std::size_t i = 0; i < scene.parts.size(); ++i)
+    if (scene.parts[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+struct Centroid {
+  double r, z;
+};
+Centroid centroid(const State& s, int e) {
+  Centroid c{0, 0};
+  for (int n : s.elems.nodes[e]) {
+    c.r += 0.25 * s.nodes.r[n];
+    c.z += 0.25 * s.nodes.z[n];
+  }
+  return c;
+}
+
+// An element of the plate's fine zone well inside it (away from the axis, the faces and the
+// graded zone), nearest to (r, z below the front face).
+int interior_element(const Scene& scene, const State& s, double r, double depth) {
+  const int plate = part_of(scene, "target");
+  const double z = scene.parts[plate].front_z - depth;
+  int best = -1;
+  double best_d = 1e30;
+  for (int e = 0; e < s.elems.size(); ++e) {
+    if (s.elems.part[e] != plate) continue;
+    const Centroid c = centroid(s, e);
+    const double d = std::hypot(c.r - r, c.z - z);
+    if (d < best_d) best_d = d, best = e;
+  }
+  return best;
+}
+
+}  // namespace
+
+// The window covers the area of one element of the material length l whatever the mesh: a unit
+// spike on an interior element alone averages to that element's share of the window, its area
+// h_r h_z / l^2 (itself, half of each face neighbour, a quarter of each corner one at h = l/2); a
+// mesh as coarse as l stays (nearly) local: the plate's rows are 4.4 mm / lround(4.4 mm / h)
+// thick, a little under 0.25 mm, so its neighbours overlap the window by about 1%.
+TEST(NonlocalAverage, WindowCoversTheMaterialLengthOnEveryMesh) {
+  const double l = 0.25 * mm;
+  for (const double h : {0.5, 0.25, 0.125, 0.0625}) {
+    const Scene scene = plate_scene(h);
+    const Simulation sim(scene, {});
+    const State& s = sim.state();
+    const NonlocalAverage average(s, std::vector<double>(scene.parts.size(), l));
+    const int e = interior_element(scene, s, 2.0 * mm, 2.2 * mm);
+    std::vector<double> spike(s.elems.size(), 0.0);
+    spike[e] = 1.0;
+    const double own = average.averages(e) ? average.mean(spike, e) : 1.0;
+    if (h >= 0.25) {
+      EXPECT_GT(own, 0.95) << "h = " << h;
+      continue;
+    }
+    const int side = static_cast<int>(std::lround(l / (h * mm)));
+    EXPECT_EQ(average.neighbour_count(e), (side + 1) * (side + 1)) << "h = " << h;
+    double r0 = 1e30, r1 = -1e30, z0 = 1e30, z1 = -1e30;
+    for (int n : s.elems.nodes[e]) {
+      r0 = std::min(r0, s.nodes.r[n]), r1 = std::max(r1, s.nodes.r[n]);
+      z0 = std::min(z0, s.nodes.z[n]), z1 = std::max(z1, s.nodes.z[n]);
+    }
+    EXPECT_NEAR(own, (r1 - r0) * (z1 - z0) / (l * l), 1e-9) << "h = " << h;
+    // A field linear in r and z is its own mean at the centroid (the window is symmetric), up to
+    // the ring volumes' growth with r, which shifts the mean radius by Var(r)/r < (l/2)^2 / r.
+    std::vector<double> linear(s.elems.size());
+    for (int k = 0; k < s.elems.size(); ++k) {
+      const Centroid c = centroid(s, k);
+      linear[k] = 1.0 + 100.0 * c.z + 40.0 * c.r;
+    }
+    const Centroid c = centroid(s, e);
+    EXPECT_NEAR(average.mean(linear, e), 1.0 + 100.0 * c.z + 40.0 * c.r, 40.0 * l * l / (4.0 * c.r)) << "h = " << h;
+  }
+}
+
+// Pressure is averaged over the live neighbours only: a removed element carries none.
+TEST(NonlocalAverage, RemovedNeighboursCarryNoPressure) {
+  const Scene scene = plate_scene(0.125);
+  const Simulation sim(scene, {});
+  const State& s = sim.state();
+  const NonlocalAverage average(s, std::vector<double>(scene.parts.size(), 0.25 * mm));
+  const int e = interior_element(scene, s, 2.0 * mm, 2.2 * mm);
+  std::vector<double> pressure(s.elems.size(), -2e9);
+  std::vector<std::uint8_t> alive(s.elems.size(), 1);
+  EXPECT_NEAR(average.mean_alive(pressure, alive, e), -2e9, 1.0);
+  // Every neighbour but e removed, at zero pressure: e's own pressure is the mean.
+  for (int k = 0; k < s.elems.size(); ++k)
+    if (k != e) alive[k] = 0, pressure[k] = 0.0;
+  EXPECT_NEAR(average.mean_alive(pressure, alive, e), -2e9, 1.0);
+}
+
+TEST(FailureCriterion, DamageThenSpallThenTemperature) {
+  const FailureLimits limits{804.0, 1.2e9};
+  EXPECT_FALSE(failure_criterion({0.5, -1.1e9, 700.0}, limits));
+  EXPECT_EQ(failure_criterion({0.5, -1.2e9, 700.0}, limits), FailureMode::spall);
+  EXPECT_EQ(failure_criterion({1.0, -1.3e9, 900.0}, limits), FailureMode::cockcroft_latham);
+  EXPECT_EQ(failure_criterion({0.5, -1.3e9, 900.0}, limits), FailureMode::spall);
+  EXPECT_EQ(failure_criterion({0.5, 5e9, 804.0}, limits), FailureMode::temperature);
+  // No tensile limit given: any tension is carried.
+  EXPECT_FALSE(failure_criterion({0.5, -10e9, 700.0}, {804.0, 0.0}));
+}
+
+// Isentropic compression (no viscosity, no plastic work) of a Mie–Grüneisen point with a = 0:
+// Gamma = Gamma0 V/V0, so d ln T = -Gamma0 dV/V0 and T = T0 exp(Gamma0 (V0 - V)/V0); released
+// back to V0 it returns to T0 (reversible).
+TEST(ShockHeating, IsentropeOfTheGruneisenTemperatureEquation) {
+  const Scene scene = plate_scene(0.5);
+  PartModel model = part_models(scene).front();
+  model.eos.a = 0.0;
+  const double v0 = 1.0, t0 = 293.0;
+  const int steps = 2000;
+  double t = t0, v = v0;
+  auto step_to = [&](double v_next) {
+    const double mu = v0 / v_next - 1.0;
+    t = shock_heated_temperature(model, t, mu, 0.0, v_next - v, model.eos.rho0 * v0 / v_next, v0);
+    v = v_next;
+  };
+  for (int i = 1; i <= steps; ++i) step_to(v0 * (1.0 - 0.2 * i / steps));
+  const double expected = t0 * std::exp(model.eos.gamma0 * 0.2);
+  EXPECT_NEAR(t, expected, 1e-5 * expected);
+  for (int i = steps - 1; i >= 0; --i) step_to(v0 * (1.0 - 0.2 * i / steps));
+  EXPECT_NEAR(t, t0, 1e-6 * t0);
+}
+
+// The viscous work of a step is heat: m c_v dT = -q dV, on top of the isentropic factor.
+TEST(ShockHeating, ViscousWorkBecomesHeat) {
+  const Scene scene = plate_scene(0.5);
+  const PartModel model = part_models(scene).front();
+  const double v0 = 1e-9, dv = -1e-12, q = 2e9;  // per radian volumes, Pa
+  const double v_new = v0 + dv, mu = v0 / v_new - 1.0, rho = model.eos.rho0 * v0 / v_new;
+  const double isentropic = shock_heated_temperature(model, 293.0, mu, 0.0, dv, rho, v0);
+  const double heated = shock_heated_temperature(model, 293.0, mu, q, dv, rho, v0);
+  EXPECT_NEAR((heated - isentropic) * rho * v_new * model.specific_heat, -q * dv, 1e-9 * q * -dv);
+  // Expansion is never heated by the viscosity (q acts in compression only).
+  EXPECT_NEAR(shock_heated_temperature(model, 293.0, v0 / (v0 - dv) - 1.0, q, -dv, rho, v0),
+              shock_heated_temperature(model, 293.0, v0 / (v0 - dv) - 1.0, 0.0, -dv, rho, v0), 1e-12);
+}
