@@ -30,6 +30,10 @@ const char* const campaign_help =
     "build made its steps: then a new campaign starts and the old one stays in the store.\n"
     "Progress on stderr; the BLE table on stdout; the\n"
     "curve also in DIR/ble.json and DIR/ble.svg (--out, default out/campaign/<name>).\n"
+    "--mesh-check (the document's \"mesh_check\": true): after each velocity's search, reruns its\n"
+    "bracket ends d_no_fail and d_fail at half the shield mesh (projectile by the same rule) and\n"
+    "shows per velocity their outcomes there and mesh_sensitive (an end's verdict changed: d_c moves\n"
+    "with the mesh by at least the bracket); its runs are stored and reused like the others.\n"
     "Ctrl-C stops the running solves and leaves the campaign cancelled (run the command again to\n"
     "resume). Exit status: 0 done, 1 error or cancelled, 2 bad input.\n"
     "ble: prints a stored campaign's curve (--campaign ID, default the latest) as a table, or as\n"
@@ -51,6 +55,7 @@ int command_campaign(const std::vector<std::string>& args) {
   std::string path, db = "hvi.db", out_dir;
   std::vector<std::string> overrides;
   int jobs = 0;
+  bool mesh_check = false;
   CampaignSpec spec;
   try {
     OptionCursor o(args, "campaign");
@@ -59,12 +64,15 @@ int command_campaign(const std::vector<std::string>& args) {
       else if (o.is("--jobs")) jobs = o.positive_int(256);
       else if (o.is("--set")) overrides.push_back(o.value());
       else if (o.is("--out")) out_dir = o.value();
+      else if (o.is_flag("--mesh-check")) mesh_check = true;
       else if (o.is_option()) o.unknown();
       else if (path.empty()) path = o.arg();
       else throw ConfigError(o.arg(), "unexpected argument (one campaign file)");
     }
     if (path.empty()) throw ConfigError("CAMPAIGN.json", "missing (hvi campaign CAMPAIGN.json ...)");
     if (db.empty()) throw ConfigError("--db", "must not be empty");
+    // The flag is the document's field, so a campaign asked for either way is the same campaign.
+    if (mesh_check) overrides.push_back("mesh_check=true");
     spec = load_campaign(path, overrides);
     if (out_dir.empty()) out_dir = (fs::path("out") / "campaign" / spec.name).string();
   } catch (const ConfigError& e) {
@@ -87,7 +95,10 @@ int command_campaign(const std::vector<std::string>& args) {
     }
     std::cerr << "campaign " << id << " (" << spec.name << "): " << spec.velocities_km_s.size()
               << " velocities, bracket [" << spec.d_lo_mm << ", " << spec.d_hi_mm << "] mm, tolerance "
-              << spec.tolerance_mm << " mm, store " << db << "\n";
+              << spec.tolerance_mm << " mm, shield mesh " << spec.mesh_rule.shield_mesh_mm << " mm, projectile "
+              << projectile_rule_text(spec.mesh_rule);
+    if (spec.mesh_check) std::cerr << ", mesh check at " << finer_mesh(spec.mesh_rule).shield_mesh_mm << " mm";
+    std::cerr << ", store " << db << "\n";
     std::signal(SIGINT, on_interrupt);
     std::signal(SIGTERM, on_interrupt);
     std::mutex err_mutex;

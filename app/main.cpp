@@ -28,6 +28,7 @@ constexpr int exit_ok = 0, exit_run_error = 1, exit_bad_input = 2;
 const char* const usage =
     "usage: hvi run SCENE.json [--set key.path=value ...] [--out DIR] [--json]\n"
     "       hvi campaign CAMPAIGN.json [--db FILE] [--jobs N] [--set key.path=value ...] [--out DIR]\n"
+    "                    [--mesh-check]\n"
     "       hvi ble [--db FILE] [--campaign ID] [--json] [--svg FILE]\n"
     "       hvi serve [--db FILE] [--host 127.0.0.1] [--port 8080] [--workers N] [--token T]\n"
     "       hvi validate piekutowski [--jobs N] [--out DIR] [--set key.path=value ...] [--json]\n"

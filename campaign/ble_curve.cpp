@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "campaign_spec.hpp"
+#include "mesh_rule.hpp"
 
 namespace hvi {
 namespace {
@@ -42,6 +43,53 @@ BleEvaluation evaluation_of(const CampaignRun& step) {
   return e;
 }
 
+// Whether a run's outcome fails (perforation, spall) or holds (no_failure); none for no outcome.
+std::optional<bool> fails(const BleEvaluation& e) {
+  if (e.status != RunStatus::ok) return std::nullopt;
+  if (e.outcome == Outcome::perforation || e.outcome == Outcome::spall) return true;
+  if (e.outcome == Outcome::no_failure) return false;
+  return std::nullopt;
+}
+
+// The mesh rule of a stored campaign document, when it has one.
+std::optional<MeshRule> mesh_rule_of(const json& spec) {
+  const json h = spec.value("shield_mesh_mm", json()), n = spec.value("projectile_elements_per_diameter", json());
+  if (!h.is_number() || !n.is_number()) return std::nullopt;
+  return MeshRule{h.get<double>(), n.get<double>()};
+}
+
+// The mesh check of one velocity: the stored reruns of its current bracket ends at the finer mesh
+// (a rerun of an older bracket end, or at another mesh, is not this campaign's check).
+BleMeshCheck mesh_check_of(RunStore& store, const VelocityResult& v, const MeshRule& rule) {
+  const MeshRule finer = finer_mesh(rule);
+  BleMeshCheck check;
+  check.shield_mesh_mm = finer.shield_mesh_mm;
+  check.projectile_mesh = projectile_rule_text(finer);
+  const std::vector<MeshCheckRun> stored = store.mesh_checks_of(v.campaign_id, v.velocity_km_s);
+  bool changed = false, all_known = true;
+  for (const BracketEnd end : {BracketEnd::no_fail, BracketEnd::fail}) {
+    const std::optional<double> d = end == BracketEnd::no_fail ? v.d_no_fail_mm : v.d_fail_mm;
+    if (!d) continue;  // the search never found this end: nothing to rerun
+    const auto found = std::find_if(stored.begin(), stored.end(), [&](const MeshCheckRun& m) {
+      return m.end == end && m.diameter_mm == *d && m.shield_mesh_mm == finer.shield_mesh_mm;
+    });
+    if (found == stored.end()) {
+      all_known = false;
+      continue;
+    }
+    BleMeshCheckEnd e;
+    e.end = end;
+    e.run = evaluation_of(CampaignRun{0, found->diameter_mm, found->run});
+    if (const std::optional<bool> f = fails(e.run)) e.verdict_changed = *f != (end == BracketEnd::fail);
+    changed = changed || e.verdict_changed.value_or(false);
+    all_known = all_known && e.verdict_changed.has_value();
+    check.ends.push_back(std::move(e));
+  }
+  if (changed) check.mesh_sensitive = true;
+  else if (all_known && !check.ends.empty()) check.mesh_sensitive = false;
+  return check;
+}
+
 }  // namespace
 
 BleCurve ble_curve(RunStore& store, std::int64_t campaign_id) {
@@ -58,6 +106,11 @@ BleCurve ble_curve(RunStore& store, std::int64_t campaign_id) {
   curve.shield = spec.value("shield", json::object()).value("name", "");
   curve.tolerance_mm = spec.value("tolerance_mm", json());
   curve.diameter_bracket_mm = spec.value("diameter_bracket_mm", json());
+  curve.shield_mesh_mm = spec.value("shield_mesh_mm", json());
+  curve.projectile_elements_per_diameter = spec.value("projectile_elements_per_diameter", json());
+  const std::optional<MeshRule> mesh_rule = mesh_rule_of(spec);
+  if (mesh_rule) curve.projectile_mesh = projectile_rule_text(*mesh_rule);
+  curve.mesh_check = spec.value("mesh_check", false) && mesh_rule;
   curve.empirical_curve = spec.value("shield", json::object()).contains("rear_wall")
                               ? "Christiansen Whipple (NASA/TM-2009-214785 eqs 4-23..4-26)"
                               : "Christiansen single wall, k = 2.2 (NASA/TM-2009-214785 eqs 4-1..4-6)";
@@ -81,6 +134,7 @@ BleCurve ble_curve(RunStore& store, std::int64_t campaign_id) {
       row.wall_s += e.wall_s;
       if (e.status == RunStatus::ok) row.max_energy_error = std::max(row.max_energy_error, e.energy_error);
     }
+    if (curve.mesh_check) row.mesh_check = mesh_check_of(store, v, *mesh_rule);
     curve.run_wall_s += row.wall_s;
     curve.runs += v.runs;
     curve.velocities.push_back(std::move(row));
@@ -112,6 +166,21 @@ json to_json(const BleEvaluation& e) {
   return step;
 }
 
+json to_json(const BleMeshCheck& check) {
+  json doc = {{"shield_mesh_mm", check.shield_mesh_mm}, {"projectile_mesh", check.projectile_mesh}};
+  // Each end under its name; null until it has run (or when the search never found it).
+  doc["d_no_fail"] = nullptr;
+  doc["d_fail"] = nullptr;
+  for (const BleMeshCheckEnd& e : check.ends) {
+    json end = to_json(e.run);
+    end.erase("sequence");
+    end["verdict_changed"] = e.verdict_changed ? json(*e.verdict_changed) : json();
+    doc[e.end == BracketEnd::no_fail ? "d_no_fail" : "d_fail"] = std::move(end);
+  }
+  doc["mesh_sensitive"] = check.mesh_sensitive ? json(*check.mesh_sensitive) : json();
+  return doc;
+}
+
 json to_json(const BleVelocity& v) {
   json anomalies = json::array(), runs = json::array();
   for (const BleAnomaly& a : v.anomalies) anomalies.push_back(to_json(a));
@@ -129,6 +198,7 @@ json to_json(const BleVelocity& v) {
               {"max_energy_error", v.max_energy_error},
               {"evaluations", std::move(runs)}};
   if (!v.empirical_note.empty()) row["empirical_note"] = v.empirical_note;
+  row["mesh_check"] = v.mesh_check ? to_json(*v.mesh_check) : json();
   return row;
 }
 
@@ -142,6 +212,10 @@ json to_json(const BleCurve& curve) {
   doc["shield"] = curve.shield;
   doc["tolerance_mm"] = curve.tolerance_mm;
   doc["diameter_bracket_mm"] = curve.diameter_bracket_mm;
+  doc["shield_mesh_mm"] = curve.shield_mesh_mm;
+  doc["projectile_elements_per_diameter"] = curve.projectile_elements_per_diameter;
+  doc["projectile_mesh"] = curve.projectile_mesh;
+  doc["mesh_check"] = curve.mesh_check;
   doc["empirical_curve"] = curve.empirical_curve;
   json velocities = json::array();
   for (const BleVelocity& v : curve.velocities) velocities.push_back(to_json(v));

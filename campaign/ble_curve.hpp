@@ -37,6 +37,26 @@ struct BleEvaluation {
   std::string error;  // "" when none
 };
 
+// One bracket end rerun at the next finer shield mesh (the mesh check, campaign_runner.hpp).
+struct BleMeshCheckEnd {
+  BracketEnd end = BracketEnd::no_fail;
+  BleEvaluation run;  // its sequence is 0: not a bisection step
+  // The verdict at the finer mesh differs from the end's own (d_no_fail now fails, d_fail now
+  // holds); null when the finer run has no outcome (error: never counted, SPEC §5).
+  std::optional<bool> verdict_changed;
+};
+
+// A velocity's mesh check: its bracket ends at the finer mesh. mesh_sensitive is true when either
+// end's verdict changed (d_c then moves with the mesh by at least the bracket's width), false when
+// every end the search found was rerun and none changed, null while an end is still to run or ran
+// in error.
+struct BleMeshCheck {
+  double shield_mesh_mm = 0;  // the finer mesh: the campaign's shield mesh / 2
+  std::string projectile_mesh;  // the projectile rule at it, in words
+  std::vector<BleMeshCheckEnd> ends;  // rerun so far, d_no_fail first
+  std::optional<bool> mesh_sensitive;
+};
+
 struct BleVelocity {
   double velocity_km_s = 0;
   CampaignState state = CampaignState::queued;
@@ -49,6 +69,7 @@ struct BleVelocity {
   double wall_s = 0;  // solver wall time of its runs
   double max_energy_error = 0;  // worst energy error of its runs that ended ok
   std::vector<BleEvaluation> evaluations;
+  std::optional<BleMeshCheck> mesh_check;  // when the campaign asked for one (mesh_check)
 };
 
 struct BleCurve {
@@ -60,6 +81,12 @@ struct BleCurve {
   std::string shield;  // the shield scene's name
   nlohmann::json tolerance_mm;  // as the campaign document gives them (null when absent)
   nlohmann::json diameter_bracket_mm;
+  // The mesh every run had (mesh_rule.hpp), as the document gives it: null for a campaign stored
+  // before the rule (its runs set the whole mesh from the diameter).
+  nlohmann::json shield_mesh_mm;
+  nlohmann::json projectile_elements_per_diameter;
+  std::string projectile_mesh;  // the projectile rule in words; "" when the document has none
+  bool mesh_check = false;  // the campaign reruns its bracket ends at shield_mesh_mm / 2
   std::string empirical_curve;  // which equations, cited
   std::vector<BleVelocity> velocities;  // by velocity
   // The empirical curve drawn beside the simulated brackets: (km/s, mm) every 0.25 km/s, 1..14.
@@ -75,6 +102,7 @@ BleCurve ble_curve(RunStore& store, std::int64_t campaign_id);
 // and the critical-diameter study show.
 nlohmann::json to_json(const BleAnomaly& anomaly);
 nlohmann::json to_json(const BleEvaluation& evaluation);
+nlohmann::json to_json(const BleMeshCheck& check);
 nlohmann::json to_json(const BleVelocity& velocity);
 nlohmann::json to_json(const BleCurve& curve);
 

@@ -27,13 +27,62 @@ double nice_ceiling(double x) {
   return 10 * p;
 }
 
+// "4.2000 -> no_failure (changed)"; "-" when the end has not run at the finer mesh.
+std::string mesh_check_end_text(const BleMeshCheck& check, BracketEnd end) {
+  for (const BleMeshCheckEnd& e : check.ends) {
+    if (e.end != end) continue;
+    char text[128];
+    const std::string outcome = e.run.status == RunStatus::ok && e.run.outcome != Outcome::none
+                                    ? std::string(to_string(e.run.outcome))
+                                    : "error";
+    std::snprintf(text, sizeof text, "%.4f -> %s%s", e.run.diameter_mm, outcome.c_str(),
+                  !e.verdict_changed   ? ""
+                  : *e.verdict_changed ? " (changed)"
+                                       : " (same)");
+    return text;
+  }
+  return "-";
+}
+
+// The mesh check: per velocity both bracket ends at the finer shield mesh and whether d_c moves.
+std::string mesh_check_table(const BleCurve& curve) {
+  std::ostringstream out;
+  char line[512];
+  bool header = false;
+  for (const BleVelocity& v : curve.velocities) {
+    if (!v.mesh_check) continue;
+    if (!header) {
+      out << "\nmesh check: bracket ends rerun at shield " << v.mesh_check->shield_mesh_mm << " mm, projectile "
+          << v.mesh_check->projectile_mesh << "\n";
+      std::snprintf(line, sizeof line, "%8s  %-32s  %-32s  %s\n", "V km/s", "d_no_fail mm -> outcome",
+                    "d_fail mm -> outcome", "mesh_sensitive");
+      out << line;
+      header = true;
+    }
+    const std::optional<bool>& sensitive = v.mesh_check->mesh_sensitive;
+    std::snprintf(line, sizeof line, "%8.2f  %-32s  %-32s  %s\n", v.velocity_km_s,
+                  mesh_check_end_text(*v.mesh_check, BracketEnd::no_fail).c_str(),
+                  mesh_check_end_text(*v.mesh_check, BracketEnd::fail).c_str(),
+                  !sensitive   ? "-"
+                  : *sensitive ? "yes: d_c moves with the mesh"
+                               : "no");
+    out << line;
+  }
+  return out.str();
+}
+
 }  // namespace
 
 std::string ble_table(const BleCurve& curve) {
   std::ostringstream out;
   out << "campaign " << curve.campaign_id << " (" << curve.name << ", shield " << curve.shield
       << "): " << to_string(curve.state) << "\n";
-  out << "empirical: " << curve.empirical_curve << "\n\n";
+  out << "empirical: " << curve.empirical_curve << "\n";
+  // The mesh behind every run, so the curve is read with it (mesh_rule.hpp).
+  if (curve.shield_mesh_mm.is_number())
+    out << "mesh: shield " << curve.shield_mesh_mm.get<double>() << " mm, projectile " << curve.projectile_mesh << "\n";
+  else out << "mesh: not recorded (a campaign stored before the shield-mesh rule)\n";
+  out << "\n";
   char line[512];
   std::snprintf(line, sizeof line, "%8s  %9s  %21s  %9s  %7s  %4s  %8s  %8s  %s\n", "V km/s", "d_c mm", "bracket mm",
                 "emp. mm", "diff %", "runs", "wall s", "max dE", "state / anomalies");
@@ -54,6 +103,7 @@ std::string ble_table(const BleCurve& curve) {
   }
   std::snprintf(line, sizeof line, "\n%d runs, %.1f s of solver wall time\n", curve.runs, curve.run_wall_s);
   out << line;
+  if (curve.mesh_check) out << mesh_check_table(curve);
   return out.str();
 }
 
@@ -121,6 +171,19 @@ std::string ble_plot_svg(const BleCurve& curve) {
           << "\" r=\"3.5\" fill=\"white\" stroke=\"#2a9d2a\" stroke-width=\"1.5\"/>\n";
       else s << "<circle class=\"run failed\" cx=\"" << x << "\" cy=\"" << y << "\" r=\"3.5\" fill=\"#d62728\"/>\n";
     }
+    // The mesh check's runs beside the bracket, as diamonds (the runs' colours).
+    if (v.mesh_check)
+      for (const BleMeshCheckEnd& e : v.mesh_check->ends) {
+        const double x = X(vel) + 16, y = Y(e.run.diameter_mm);
+        const bool ok =
+            e.run.status == RunStatus::ok && e.run.outcome != Outcome::error && e.run.outcome != Outcome::none;
+        const bool held = ok && e.run.outcome == Outcome::no_failure;
+        s << "<path class=\"run mesh-check\" d=\"M" << x << "," << y - 4 << " l4,4 l-4,4 l-4,-4 z\" fill=\""
+          << (!ok    ? "#888"
+              : held ? "white"
+                     : "#d62728")
+          << "\" stroke=\"" << (held ? "#2a9d2a" : "#555") << "\"/>\n";
+      }
     if (v.d_no_fail_mm && v.d_fail_mm)
       s << "<rect class=\"bracket\" x=\"" << X(vel) + 6 << "\" y=\"" << Y(*v.d_fail_mm) << "\" width=\"5\" height=\""
         << std::max(1.0, Y(*v.d_no_fail_mm) - Y(*v.d_fail_mm)) << "\" fill=\"#333\"/>\n";
@@ -146,6 +209,9 @@ std::string ble_plot_svg(const BleCurve& curve) {
     << "<text x=\"" << lx + 26 << "\" y=\"" << top + 96 << "\">run: held</text>\n";
   s << "<path d=\"M" << lx + 6 << "," << top + 108 << " l8,8 m0,-8 l-8,8\" stroke=\"#888\"/>"
     << "<text x=\"" << lx + 26 << "\" y=\"" << top + 116 << "\">run: error</text>\n";
+  if (curve.mesh_check)
+    s << "<path d=\"M" << lx + 10 << "," << top + 128 << " l4,4 l-4,4 l-4,-4 z\" fill=\"white\" stroke=\"#555\"/>"
+      << "<text x=\"" << lx + 26 << "\" y=\"" << top + 136 << "\">run at mesh / 2</text>\n";
   s << "</g>\n</svg>\n";
   return s.str();
 }

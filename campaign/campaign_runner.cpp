@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bisection.hpp"
+#include "printf_string.hpp"
 #include "solver_build.hpp"
 
 namespace hvi {
@@ -30,11 +31,11 @@ RunOutcome verdict_of(const StoredRun& run) {
   return RunOutcome::errored("run has no outcome (is classify.enabled on?)");
 }
 
-std::string format(const char* fmt, auto... args) {
-  char text[512];
-  std::snprintf(text, sizeof text, fmt, args...);
-  return text;
-}
+// A bracket end to rerun at the finer mesh.
+struct MeshCheckStep {
+  BracketEnd end;
+  double diameter_mm;
+};
 
 // One velocity's search and its place in the campaign.
 struct VelocityWork {
@@ -44,18 +45,58 @@ struct VelocityWork {
   bool busy = false;
   double empirical_mm = std::nan("");
   double wall_s = 0;
+  // The mesh check (spec.mesh_check): the bracket ends already rerun at the finer mesh.
+  bool mesh_check = false;
+  std::vector<MeshCheckStep> mesh_checked;
 };
 
-// Runs still to go, for the progress line: the bisection of the current edge, or of the whole
-// bracket plus two probes when no edge is known yet (bisection.hpp states both costs).
+// The bracket ends the mesh check has still to rerun at the finer mesh once the search has ended
+// (d_no_fail first); none while the search runs. The ends are the search's final ones, so a resumed
+// campaign asks for the same diameters and finds their runs stored.
+std::vector<MeshCheckStep> mesh_checks_due(const VelocityWork& w) {
+  std::vector<MeshCheckStep> due;
+  if (!w.mesh_check || !w.search->done()) return due;
+  const BisectionResult r = w.search->result();
+  for (const MeshCheckStep step : {MeshCheckStep{BracketEnd::no_fail, r.no_fail_mm.value_or(NAN)},
+                                   MeshCheckStep{BracketEnd::fail, r.fail_mm.value_or(NAN)}}) {
+    if (!std::isfinite(step.diameter_mm)) continue;  // the search never found this end
+    const bool checked = std::any_of(w.mesh_checked.begin(), w.mesh_checked.end(), [&](const MeshCheckStep& c) {
+      return c.end == step.end && c.diameter_mm == step.diameter_mm;
+    });
+    if (!checked) due.push_back(step);
+  }
+  return due;
+}
+
+std::optional<MeshCheckStep> next_mesh_check(const VelocityWork& w) {
+  const std::vector<MeshCheckStep> due = mesh_checks_due(w);
+  return due.empty() ? std::nullopt : std::optional(due.front());
+}
+
+// Nothing left to run at this velocity: its search has ended and so has its mesh check.
+bool finished(const VelocityWork& w) { return w.search->done() && !next_mesh_check(w); }
+
+// Runs done at this velocity: the search's and the mesh check's.
+int runs_done(const VelocityWork& w) { return w.search->result().runs + static_cast<int>(w.mesh_checked.size()); }
+
+// Runs done and still to go, for the progress line: the bisection of the current edge, or of the
+// whole bracket plus two probes when no edge is known yet (bisection.hpp states both costs), plus
+// the mesh check's (two while the search runs).
 int runs_planned(const VelocityWork& w) {
   const BisectionResult r = w.search->result();
-  if (r.status != SearchStatus::running) return r.runs;
+  if (r.status != SearchStatus::running) return runs_done(w) + static_cast<int>(mesh_checks_due(w).size());
   const BisectionParams& p = w.search->params();
   const double width = r.no_fail_mm && r.fail_mm ? *r.fail_mm - *r.no_fail_mm : p.d_hi_mm - p.d_lo_mm;
   const int bisections =
       width > p.tolerance_mm ? static_cast<int>(std::floor(std::log2(width / p.tolerance_mm))) + 1 : 0;
-  return r.runs + bisections + (r.no_fail_mm && r.fail_mm ? 0 : 2);
+  return runs_done(w) + bisections + (r.no_fail_mm && r.fail_mm ? 0 : 2) + (w.mesh_check ? 2 : 0);
+}
+
+// The words of a run for a progress line: its outcome, or its status and error.
+std::string outcome_text(const StoredRun& run) {
+  std::string text = run.outcome.empty() ? run.status : run.outcome;
+  if (run.status != "ok") text += ": " + run.error;
+  return text;
 }
 
 VelocityResult velocity_result(std::int64_t campaign_id, const VelocityWork& w, CampaignState state) {
@@ -122,11 +163,19 @@ CampaignState run_campaign(RunStore& store, std::int64_t campaign_id, const Camp
         w.wall_s += step.run.wall_s;
         w.next_sequence = step.sequence + 1;
       }
+      w.mesh_check = spec.mesh_check;
+      if (w.mesh_check) {
+        // Stored mesh-check runs count only at this campaign's finer mesh (next_mesh_check matches
+        // the diameter too).
+        const double finer_mm = finer_mesh(spec.mesh_rule).shield_mesh_mm;
+        for (const MeshCheckRun& check : store.mesh_checks_of(campaign_id, v))
+          if (check.shield_mesh_mm == finer_mm) w.mesh_checked.push_back({check.end, check.diameter_mm});
+      }
       store.upsert_velocity(
-          velocity_result(campaign_id, w, w.search->done() ? CampaignState::done : CampaignState::running));
+          velocity_result(campaign_id, w, finished(w) ? CampaignState::done : CampaignState::running));
       if (w.next_sequence > 0)
-        say(format("campaign %lld: v = %g km/s: %d stored runs replayed", static_cast<long long>(campaign_id), v,
-                   w.next_sequence));
+        say(printf_string("campaign %lld: v = %g km/s: %d stored runs replayed", static_cast<long long>(campaign_id), v,
+                          w.next_sequence));
       work.push_back(std::move(w));
     }
 
@@ -140,26 +189,34 @@ CampaignState run_campaign(RunStore& store, std::int64_t campaign_id, const Camp
         bool any_busy = false;
         for (VelocityWork& w : work) {
           any_busy = any_busy || w.busy;
-          if (w.busy || w.search->done()) continue;
+          if (w.busy || finished(w)) continue;
           if (!next || w.search->result().runs < next->search->result().runs) next = &w;
         }
         if (!next) {
-          if (!any_busy) return;  // every search has ended
+          if (!any_busy) return;  // every search (and mesh check) has ended
           changed.wait(lock);
           continue;
         }
         VelocityWork& w = *next;
         w.busy = true;
-        const double d = *w.search->next_diameter();
+        // A bisection step while the search runs, then the mesh check's steps.
+        const std::optional<MeshCheckStep> check = next_mesh_check(w);
+        const double d = check ? check->diameter_mm : *w.search->next_diameter();
         const int sequence = w.next_sequence;
-        const json scene = campaign_run_scene(spec, w.velocity_km_s, d);
+        const MeshRule finer = finer_mesh(spec.mesh_rule);
+        const json scene =
+            check ? campaign_run_scene(spec, w.velocity_km_s, d, finer) : campaign_run_scene(spec, w.velocity_km_s, d);
         lock.unlock();
         bool reused = false;
         StoredRun run;
         std::string thrown;
         try {
           run = run_or_reuse(store, scene, is_cancelled, &reused);
-          if (run.id != 0) store.link_run(campaign_id, w.velocity_km_s, sequence, d, run.id);
+          if (run.id != 0) {
+            if (check)
+              store.link_mesh_check_run({campaign_id, w.velocity_km_s, check->end, d, finer.shield_mesh_mm, run.id});
+            else store.link_run(campaign_id, w.velocity_km_s, sequence, d, run.id);
+          }
         } catch (const std::exception& e) {
           thrown = e.what();
         }
@@ -171,33 +228,39 @@ CampaignState run_campaign(RunStore& store, std::int64_t campaign_id, const Camp
           return;
         }
         if (run.id == 0) return;  // cancelled: nothing stored, the step is redone on resume
-        w.search->record(d, verdict_of(run));
-        w.next_sequence = sequence + 1;
+        if (check) {
+          w.mesh_checked.push_back(*check);
+        } else {
+          w.search->record(d, verdict_of(run));
+          w.next_sequence = sequence + 1;
+        }
         w.wall_s += reused ? 0.0 : run.wall_s;
-        const bool finished = w.search->done();
+        const bool velocity_done = finished(w);
         try {
           store.upsert_velocity(
-              velocity_result(campaign_id, w, finished ? CampaignState::done : CampaignState::running));
+              velocity_result(campaign_id, w, velocity_done ? CampaignState::done : CampaignState::running));
         } catch (const std::exception& e) {
           failure = e.what();
           return;
         }
         int done_all = 0, planned_all = 0;
         for (const VelocityWork& x : work) {
-          done_all += x.search->result().runs;
+          done_all += runs_done(x);
           planned_all += runs_planned(x);
         }
         const BisectionResult r = w.search->result();
-        std::string line =
-            format("campaign %lld: v = %g km/s: run %d/~%d d = %.4f mm -> %s%s (%.1f s%s); all velocities %d/~%d runs",
-                   static_cast<long long>(campaign_id), w.velocity_km_s, r.runs, runs_planned(w), d,
-                   run.outcome.empty() ? run.status.c_str() : run.outcome.c_str(),
-                   run.status == "ok" ? "" : (": " + run.error).c_str(), run.wall_s,
-                   reused ? ", stored run reused" : "", done_all, planned_all);
-        if (finished)
-          line += r.critical_diameter_mm
-                      ? format("; d_c = %.4f mm in [%.4f, %.4f]", *r.critical_diameter_mm, *r.no_fail_mm, *r.fail_mm)
-                      : "; no d_c: " + r.reason;
+        std::string line = printf_string("campaign %lld: v = %g km/s: run %d/~%d ", static_cast<long long>(campaign_id),
+                                         w.velocity_km_s, runs_done(w), runs_planned(w));
+        if (check)
+          line += printf_string("mesh check of d_%s = %.4f mm at shield mesh %g mm", to_string(check->end).c_str(), d,
+                                finer.shield_mesh_mm);
+        else line += printf_string("d = %.4f mm", d);
+        line += printf_string(" -> %s (%.1f s%s); all velocities %d/~%d runs", outcome_text(run).c_str(), run.wall_s,
+                              reused ? ", stored run reused" : "", done_all, planned_all);
+        if (!check && w.search->done())
+          line += r.critical_diameter_mm ? printf_string("; d_c = %.4f mm in [%.4f, %.4f]", *r.critical_diameter_mm,
+                                                         *r.no_fail_mm, *r.fail_mm)
+                                         : "; no d_c: " + r.reason;
         say(line);
       }
     };
@@ -215,7 +278,7 @@ CampaignState run_campaign(RunStore& store, std::int64_t campaign_id, const Camp
     }
     if (is_cancelled()) {
       for (const VelocityWork& w : work)
-        if (!w.search->done()) store.upsert_velocity(velocity_result(campaign_id, w, CampaignState::cancelled));
+        if (!finished(w)) store.upsert_velocity(velocity_result(campaign_id, w, CampaignState::cancelled));
       store.set_campaign_state(campaign_id, CampaignState::cancelled);
       return CampaignState::cancelled;
     }

@@ -4,6 +4,11 @@
 // stored the moment it ends (run_or_reuse.hpp), every bisection step linked to the campaign by its
 // sequence number.
 //
+// Mesh check (CampaignSpec::mesh_check): once a velocity's search has ended, its bracket ends
+// d_no_fail and d_fail are rerun at finer_mesh(spec.mesh_rule) (half the shield mesh, the same
+// projectile rule), each an ordinary run through the store linked by RunStore::link_mesh_check_run;
+// the velocity is done when both have run. The BLE (ble_curve.hpp) says whether a verdict changed.
+//
 // Resume: the searches first replay the campaign's linked steps (RunStore::runs_of) in order, so a
 // campaign killed at any moment (kill -9 included) continues from its first missing step; a run that
 // was in flight was never stored and is simply run again. Nothing is lost or stored twice.

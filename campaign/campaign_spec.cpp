@@ -39,6 +39,19 @@ json load_shield(const std::string& text, const std::string& base_dir) {
   return shield;
 }
 
+// The shield mesh a campaign without shield_mesh_mm uses: the shield scene's own mesh.size_mm,
+// else the default (mesh_rule.hpp). A size that is not a number is refused here, by its field,
+// since every run overwrites it.
+double shield_scene_mesh_mm(const json& shield) {
+  const json mesh = shield.value("mesh", json::object());
+  if (!mesh.is_object()) throw ConfigError("shield.mesh", "must be an object (got " + brief(mesh) + ")");
+  if (!mesh.contains("size_mm")) return default_shield_mesh_mm;
+  const json& size = mesh["size_mm"];
+  if (!size.is_number() || !(size.get<double>() > 0 && size.get<double>() <= 50))
+    throw ConfigError("shield.mesh.size_mm", "must be a number > 0 and <= 50 (got " + brief(size) + ")");
+  return size.get<double>();
+}
+
 }  // namespace
 
 json CampaignSpec::to_json() const {
@@ -47,7 +60,9 @@ json CampaignSpec::to_json() const {
               {"velocities_km_s", velocities_km_s},
               {"diameter_bracket_mm", {d_lo_mm, d_hi_mm}},
               {"tolerance_mm", tolerance_mm},
-              {"min_elements_per_diameter", min_elements_per_diameter},
+              {"shield_mesh_mm", mesh_rule.shield_mesh_mm},
+              {"projectile_elements_per_diameter", mesh_rule.projectile_elements_per_diameter},
+              {"mesh_check", mesh_check},
               {"transit_speed_fraction", transit_speed_fraction}};
 }
 
@@ -87,7 +102,16 @@ CampaignSpec campaign_from_json(const json& doc, const std::string& base_dir, co
   spec.tolerance_mm = r.number("tolerance_mm", 0.1, gt_le(0.0, 100.0));
   if (!(spec.tolerance_mm >= 1e-3 && spec.tolerance_mm < spec.d_hi_mm - spec.d_lo_mm))
     throw ConfigError("tolerance_mm", "must be >= 0.001 and below the bracket's width");
-  spec.min_elements_per_diameter = r.number("min_elements_per_diameter", 8.0, ge_le(0.0, 100.0));
+  // The old rule refined the whole scene, shield included, for small projectiles; its key is
+  // refused by name rather than read with another meaning.
+  if (doc.contains("min_elements_per_diameter"))
+    throw ConfigError("min_elements_per_diameter",
+                      "replaced by projectile_elements_per_diameter (it refines the projectile only; the shield "
+                      "keeps shield_mesh_mm for every run)");
+  spec.mesh_rule.shield_mesh_mm = r.number("shield_mesh_mm", shield_scene_mesh_mm(spec.shield), gt_le(0.0, 50.0));
+  spec.mesh_rule.projectile_elements_per_diameter =
+      r.number("projectile_elements_per_diameter", default_projectile_elements_per_diameter, ge_le(0.0, 100.0));
+  spec.mesh_check = r.boolean("mesh_check", false);
   spec.transit_speed_fraction = r.number("transit_speed_fraction", 0.5, gt_le(0.0, 1.0));
   r.finish();
 
@@ -120,17 +144,16 @@ CampaignSpec load_campaign(const std::string& path, const std::vector<std::strin
 }
 
 json campaign_run_scene(const CampaignSpec& spec, double velocity_km_s, double diameter_mm) {
+  return campaign_run_scene(spec, velocity_km_s, diameter_mm, spec.mesh_rule);
+}
+
+json campaign_run_scene(const CampaignSpec& spec, double velocity_km_s, double diameter_mm, const MeshRule& mesh) {
   json scene = spec.shield;
-  scene["projectile"]["diameter_mm"] = on_grid(diameter_mm, 1e-4);
+  const double d = on_grid(diameter_mm, 1e-4);
+  scene["projectile"]["diameter_mm"] = d;
   scene["projectile"]["velocity_km_s"] = velocity_km_s;
-  // Mesh rule: the projectile's diameter spans at least min_elements_per_diameter elements.
-  const double base =
-      scene.contains("mesh") && scene["mesh"].contains("size_mm") && scene["mesh"]["size_mm"].is_number()
-          ? scene["mesh"]["size_mm"].get<double>()
-          : 0.25;
-  double size = base;
-  if (spec.min_elements_per_diameter > 0) size = std::min(base, diameter_mm / spec.min_elements_per_diameter);
-  scene["mesh"]["size_mm"] = on_grid(size, 1e-4);
+  // Mesh rule: the campaign's one shield mesh, the projectile's from its diameter.
+  apply_mesh_rule(scene, mesh, d);
   // End-time rule: a Whipple's debris needs standoff / (f V) to reach the rear wall; the shield's
   // end_us is counted from then. The early stop (classify) ends most runs long before.
   if (scene.contains("rear_wall") && scene["rear_wall"].contains("standoff_mm") &&

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "config_error.hpp"
+#include "mesh_rule.hpp"
 
 namespace hvi {
 
@@ -20,9 +21,13 @@ struct CampaignSpec {
   std::vector<double> velocities_km_s;  // default 1..14 step 1
   double d_lo_mm = 0.5, d_hi_mm = 10.0;  // diameter_bracket_mm
   double tolerance_mm = 0.1;
-  // Mesh rule: the shield's mesh.size_mm, refined where the projectile is small so that its
-  // diameter spans at least this many elements (0: never refine).
-  double min_elements_per_diameter = 8.0;
+  // Mesh rule (mesh_rule.hpp): one shield mesh for every run, the projectile from its diameter.
+  // Resolved on load: shield_mesh_mm as the document gives it, else the shield scene's
+  // mesh.size_mm, else default_shield_mesh_mm.
+  MeshRule mesh_rule;
+  // Rerun each velocity's bracket ends at the next finer shield mesh after its search (hvi campaign
+  // --mesh-check; the BLE then says whether d_c moves with the mesh by at least the bracket).
+  bool mesh_check = false;
   // End-time rule: at least the time for material at this fraction of the impact speed to cross the
   // standoff plus the shield's own end time (a slow impact needs longer to reach the rear wall).
   double transit_speed_fraction = 0.5;
@@ -43,6 +48,9 @@ CampaignSpec load_campaign(const std::string& path, const std::vector<std::strin
 // The resolved scene of one run: the shield with the projectile's diameter and velocity and the
 // two rules applied. Deterministic, so a repeated request has the same input hash.
 nlohmann::json campaign_run_scene(const CampaignSpec& spec, double velocity_km_s, double diameter_mm);
+// The same at another mesh (the mesh check: finer_mesh(spec.mesh_rule)).
+nlohmann::json campaign_run_scene(const CampaignSpec& spec, double velocity_km_s, double diameter_mm,
+                                  const MeshRule& mesh);
 
 // The Christiansen critical diameter (mm) of the shield at this velocity (normal impact): Whipple
 // when the scene has a rear wall, single wall (k = 2.2) otherwise. NaN when the shield's materials

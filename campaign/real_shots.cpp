@@ -10,6 +10,7 @@
 #include "config_error.hpp"
 #include "json_reader.hpp"
 #include "material_io.hpp"
+#include "mesh_rule.hpp"
 
 namespace hvi {
 namespace {
@@ -29,6 +30,9 @@ std::vector<std::string> split_csv_line(const std::string& line) {
 }
 
 double rounded(double x, double grid) { return std::round(x / grid) * grid; }
+
+// Element layers through a real shot's bumper, at least (see real_shot_scene).
+constexpr double min_bumper_elements = 3.0;
 
 }  // namespace
 
@@ -107,8 +111,17 @@ json real_shot_scene(const json& whipple, const RealShot& shot) {
   scene["bumper"]["thickness_mm"] = shot.bumper_thickness_mm;
   scene["rear_wall"]["thickness_mm"] = shot.wall_thickness_mm;
   scene["rear_wall"]["standoff_mm"] = shot.standoff_mm;
-  const double base = scene["mesh"].value("size_mm", 0.25);
-  scene["mesh"]["size_mm"] = rounded(std::min({base, shot.diameter_mm / 8.0, shot.bumper_thickness_mm / 3.0}), 1e-4);
+  // Mesh (mesh_rule.hpp): the scene's shield mesh (`--set mesh.size_mm=...`; default the campaigns'
+  // default_shield_mesh_mm) for every shot, the projectile by the campaigns' default rule. A bumper
+  // resolved by fewer than min_bumper_elements layers does not fragment the projectile the way a
+  // real one does (its shock and release are not resolved), so a thinner bumper refines the whole
+  // shield mesh of its shot once, from the bumper's thickness alone: shots of one bumper share one
+  // shield mesh whatever the projectile's diameter.
+  MeshRule mesh;
+  mesh.shield_mesh_mm = scene["mesh"].value("size_mm", default_shield_mesh_mm);
+  if (shot.bumper_thickness_mm > 0)
+    mesh.shield_mesh_mm = std::min(mesh.shield_mesh_mm, shot.bumper_thickness_mm / min_bumper_elements);
+  apply_mesh_rule(scene, mesh, shot.diameter_mm);
   const double after_us = scene["time"].value("end_us", 60.0);
   scene["time"]["end_us"] = rounded(shot.standoff_mm / (0.5 * shot.velocity_km_s) + after_us, 1e-3);
   scene["time"].erase("snapshots_us");

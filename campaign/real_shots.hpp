@@ -25,9 +25,11 @@ std::vector<RealShot> load_real_shots(const std::string& path);
 
 // The scene of one shot: `whipple` (the project's Whipple scene JSON) with the shot's geometry and
 // impact. The projectile keeps the scene's AA6061-T6 model with the shot's density (the shots'
-// AA2017-T4 has no model here: its density is the one property the equations use). Mesh: the
-// scene's size, refined so the projectile spans 8 elements and the bumper 3. End time: as in a
-// campaign, standoff / (0.5 V) plus the scene's end_us.
+// AA2017-T4 has no model here: its density is the one property the equations use). Mesh
+// (mesh_rule.hpp): the shield at the scene's mesh.size_mm, refined for the shot (from its bumper's
+// thickness, never its diameter) only where the bumper would get fewer than 3 elements through its
+// thickness; the projectile at min(shield mesh, d / 8). End time: as in a campaign,
+// standoff / (0.5 V) plus the scene's end_us.
 nlohmann::json real_shot_scene(const nlohmann::json& whipple, const RealShot& shot);
 
 // The Christiansen prediction for the shot (ble.md, Whipple, with its own t_b, S, t_w, yield,

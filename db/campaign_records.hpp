@@ -42,4 +42,22 @@ struct CampaignRun {
   StoredRun run;
 };
 
+// One bracket end of a campaign velocity rerun at the next finer shield mesh (the mesh check).
+struct MeshCheckLink {
+  std::int64_t campaign_id = 0;
+  double velocity_km_s = 0;
+  BracketEnd end = BracketEnd::no_fail;
+  double diameter_mm = 0;
+  double shield_mesh_mm = 0;  // the finer mesh it ran at
+  std::int64_t run_id = 0;
+};
+
+// The same, read back with its run.
+struct MeshCheckRun {
+  BracketEnd end = BracketEnd::no_fail;
+  double diameter_mm = 0;
+  double shield_mesh_mm = 0;
+  StoredRun run;
+};
+
 }  // namespace hvi

@@ -2,8 +2,8 @@
 
 #include "store_rows.hpp"
 
-// The campaigns, campaign_velocities and campaign_runs tables: campaign documents, each velocity's
-// bracket, each bisection step.
+// The campaigns, campaign_velocities, campaign_runs and campaign_mesh_checks tables: campaign
+// documents, each velocity's bracket, each bisection step, each bracket end rerun at a finer mesh.
 namespace hvi {
 
 using nlohmann::json;
@@ -166,6 +166,40 @@ std::vector<CampaignRun> RunStore::runs_of(std::int64_t campaign_id, double velo
     step.diameter_mm = select.column_double(1);
     step.run = read_run(select, 2);
     out.push_back(std::move(step));
+  }
+  return out;
+}
+
+void RunStore::link_mesh_check_run(const MeshCheckLink& link) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(db_);
+  Statement upsert(db_,
+                   "INSERT INTO campaign_mesh_checks (campaign_id, velocity_km_s, bracket_end, diameter_mm, "
+                   "shield_mesh_mm, run_id) VALUES (?1, ?2, ?3, ?4, ?5, ?6) "
+                   "ON CONFLICT (campaign_id, velocity_km_s, bracket_end) DO UPDATE SET "
+                   "diameter_mm = excluded.diameter_mm, shield_mesh_mm = excluded.shield_mesh_mm, "
+                   "run_id = excluded.run_id");
+  upsert.bind(1, link.campaign_id).bind(2, link.velocity_km_s).bind(3, to_string(link.end));
+  upsert.bind(4, link.diameter_mm).bind(5, link.shield_mesh_mm).bind(6, link.run_id);
+  upsert.run();
+  tx.commit();
+}
+
+std::vector<MeshCheckRun> RunStore::mesh_checks_of(std::int64_t campaign_id, double velocity_km_s) {
+  std::lock_guard lock(mutex_);
+  // As in runs_of: the two tables share no column name.
+  Statement select(db_, sql({"SELECT bracket_end, diameter_mm, shield_mesh_mm, ", run_columns,
+                             " FROM campaign_mesh_checks JOIN runs ON runs.id = campaign_mesh_checks.run_id "
+                             "WHERE campaign_id = ?1 AND velocity_km_s = ?2 ORDER BY bracket_end DESC"}));
+  select.bind(1, campaign_id).bind(2, velocity_km_s);
+  std::vector<MeshCheckRun> out;
+  while (select.step()) {
+    MeshCheckRun check;
+    check.end = parse_bracket_end(select.column_text(0));
+    check.diameter_mm = select.column_double(1);
+    check.shield_mesh_mm = select.column_double(2);
+    check.run = read_run(select, 3);
+    out.push_back(std::move(check));
   }
   return out;
 }

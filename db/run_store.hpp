@@ -12,6 +12,8 @@
 //   either the whole write or none of it, and the next open recovers the file.
 // - campaign_runs records each bisection step of a campaign velocity by its sequence number, so a
 //   resumed campaign replays its stored steps and continues from the first missing one.
+// - campaign_mesh_checks records the mesh check of a campaign velocity: its bracket ends rerun at
+//   the next finer shield mesh (kept apart from the steps, which are the search's evidence).
 // - work_queue is the server's queue: claim_next hands one queued item to one worker, and
 //   requeue_stale returns the items of workers that died to the queue.
 // - run_requests holds the server's single-run requests (POST /api/runs): `runs` only holds
@@ -42,9 +44,10 @@ namespace hvi {
 
 class RunStore {
  public:
-  // PRAGMA user_version of the file this code writes. 2 added run_requests (a v1 file is migrated
-  // on open: the new table and indexes are created, nothing else changes).
-  static constexpr int schema_version = 2;
+  // PRAGMA user_version of the file this code writes. 2 added run_requests, 3 campaign_mesh_checks
+  // (an older file is migrated on open: the new tables and indexes are created, nothing else
+  // changes).
+  static constexpr int schema_version = 3;
 
   // Opens or creates the file, in WAL mode with foreign keys on; creates the schema when absent
   // (idempotent, safe against a concurrent opener). Throws StoreError when the file is not a
@@ -86,6 +89,11 @@ class RunStore {
   // (a resumed bisection must replay the same steps).
   void link_run(std::int64_t campaign_id, double velocity_km_s, int sequence, double diameter_mm, std::int64_t run_id);
   std::vector<CampaignRun> runs_of(std::int64_t campaign_id, double velocity_km_s);  // by sequence
+
+  // Mesh check (campaign_mesh_checks): records the run of one bracket end of (campaign, velocity)
+  // at the finer mesh, replacing what that end had (a bracket end is one diameter per search).
+  void link_mesh_check_run(const MeshCheckLink& link);
+  std::vector<MeshCheckRun> mesh_checks_of(std::int64_t campaign_id, double velocity_km_s);  // no_fail first
 
   // Work queue.
   std::int64_t enqueue(WorkKind kind, std::int64_t ref_id);

@@ -80,6 +80,22 @@ CREATE INDEX IF NOT EXISTS run_requests_by_hash ON run_requests(input_hash, stat
 CREATE INDEX IF NOT EXISTS work_queue_by_ref ON work_queue(kind, ref_id, state);
 )sql";
 
+// Version 3 adds the mesh check (hvi campaign --mesh-check; a v2 file gains it on open): per
+// campaign velocity, each bracket end rerun at the next finer shield mesh and the run behind it.
+// Not a bisection step (campaign_runs), so a resumed search never replays it as evidence.
+constexpr std::string_view schema_v3 = R"sql(
+CREATE TABLE IF NOT EXISTS campaign_mesh_checks (
+  campaign_id    INTEGER NOT NULL REFERENCES campaigns(id) ON DELETE CASCADE,
+  velocity_km_s  REAL NOT NULL,
+  bracket_end    TEXT NOT NULL CHECK (bracket_end IN ('no_fail', 'fail')),
+  diameter_mm    REAL NOT NULL,
+  shield_mesh_mm REAL NOT NULL,
+  run_id         INTEGER NOT NULL REFERENCES runs(id),
+  PRIMARY KEY (campaign_id, velocity_km_s, bracket_end)
+);
+CREATE INDEX IF NOT EXISTS campaign_mesh_checks_by_run ON campaign_mesh_checks(run_id);
+)sql";
+
 }  // namespace
 
 RunStore::RunStore(const std::string& path, std::chrono::milliseconds busy_timeout) : db_(path, busy_timeout) {
@@ -99,6 +115,7 @@ RunStore::RunStore(const std::string& path, std::chrono::milliseconds busy_timeo
                      " is newer than this hvi understands (" + std::to_string(schema_version) + ")");
   if (found < 1) db_.exec_script(schema_v1);
   if (found < 2) db_.exec_script(schema_v2);
+  if (found < 3) db_.exec_script(schema_v3);
   if (found < schema_version) db_.exec_script("PRAGMA user_version = " + std::to_string(schema_version));
   tx.commit();
 }

@@ -30,6 +30,11 @@ std::optional<json> campaign_status(RunStore& store, std::int64_t campaign_id) {
   status["shield"] = ble.shield;
   status["diameter_bracket_mm"] = campaign->spec.value("diameter_bracket_mm", json());
   status["tolerance_mm"] = campaign->spec.value("tolerance_mm", json());
+  // The mesh every run has, so that the numbers are read with it (campaign/mesh_rule.hpp).
+  status["shield_mesh_mm"] = ble.shield_mesh_mm;
+  status["projectile_elements_per_diameter"] = ble.projectile_elements_per_diameter;
+  status["projectile_mesh"] = ble.projectile_mesh;
+  status["mesh_check"] = ble.mesh_check;
 
   std::map<double, const BleVelocity*> started;
   for (const BleVelocity& v : ble.velocities) started[v.velocity_km_s] = &v;
@@ -45,7 +50,7 @@ std::optional<json> campaign_status(RunStore& store, std::int64_t campaign_id) {
     const auto found = started.find(v);
     json row = {{"velocity_km_s", v},         {"state", "queued"},       {"runs", 0},
                 {"d_c_mm", nullptr},          {"d_no_fail_mm", nullptr}, {"d_fail_mm", nullptr},
-                {"anomalies", json::array()}, {"steps", json::array()}};
+                {"anomalies", json::array()}, {"steps", json::array()},  {"mesh_check", nullptr}};
     if (found != started.end()) {
       const BleVelocity& b = *found->second;
       row["state"] = to_string(b.state);
@@ -54,6 +59,7 @@ std::optional<json> campaign_status(RunStore& store, std::int64_t campaign_id) {
       row["d_no_fail_mm"] = b.d_no_fail_mm ? json(*b.d_no_fail_mm) : json();
       row["d_fail_mm"] = b.d_fail_mm ? json(*b.d_fail_mm) : json();
       for (const BleAnomaly& a : b.anomalies) row["anomalies"].push_back(to_json(a));
+      if (b.mesh_check) row["mesh_check"] = to_json(*b.mesh_check);
       for (const BleEvaluation& e : b.evaluations) {
         row["steps"].push_back(to_json(e));
         if (e.status != RunStatus::ok)

@@ -302,11 +302,12 @@ Mesh build_mesh(const Scene& scene) {
       break;
     }
   }
+  const double sphere_size = scene.mesh.projectile_size > 0 ? scene.mesh.projectile_size : scene.mesh.size;
   Mesh mesh;
   for (int k = 0; k < static_cast<int>(scene.parts.size()); ++k) {
     const PartSpec& p = scene.parts[k];
     switch (p.shape) {
-      case Shape::sphere: add_sphere(mesh, k, p.diameter, p.center_z, scene.mesh.size); break;
+      case Shape::sphere: add_sphere(mesh, k, p.diameter, p.center_z, sphere_size); break;
       case Shape::plate: {
         double fine = scene.mesh.fine_radius;
         if (fine <= 0) fine = projectile_diameter > 0 ? 1.5 * projectile_diameter : p.radius;

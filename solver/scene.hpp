@@ -38,7 +38,10 @@ struct PartSpec {
 };
 
 struct MeshSpec {
-  double size = 0.25e-3;  // element edge length in the fine region
+  double size = 0.25e-3;  // element edge length in the fine region (plates)
+  // Element edge of the sphere (projectile); 0: `size`. Separate so that a campaign can refine a
+  // small projectile while the shield keeps one mesh for every diameter (campaign/mesh_rule.hpp).
+  double projectile_size = 0;
   double fine_radius = 0;  // plate: radius of the uniform fine zone (0: 1.5 x projectile diameter)
   double growth = 1.08;  // plate: ratio of successive radial element widths beyond the fine zone
   double max_size = 2e-3;  // plate: coarsest radial element width

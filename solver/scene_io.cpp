@@ -146,6 +146,7 @@ PartSpec read_block(ObjectReader r) {
 MeshSpec read_mesh(ObjectReader r) {
   MeshSpec m;
   m.size = r.number("size_mm", m.size / mm, gt_le(0, 50)) * mm;
+  m.projectile_size = r.number("projectile_size_mm", m.projectile_size / mm, ge_le(0, 50)) * mm;
   m.fine_radius = r.number("fine_radius_mm", m.fine_radius / mm, ge_le(0, 2000)) * mm;
   m.growth = r.number("growth", m.growth, ge_le(1, 2));
   Range coarser = ge_le(m.size / mm, 100);

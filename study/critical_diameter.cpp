@@ -48,9 +48,11 @@ CriticalDiameterStudy prepare_critical_diameter(const CriticalDiameterSpec& spec
   std::sort(study.sizes_mm.begin(), study.sizes_mm.end(), std::greater<>());
   for (double h : study.sizes_mm) {
     std::vector<std::string> overrides = spec.overrides;
-    // Exactly this mesh for every diameter: the campaign's refinement rule off.
-    overrides.push_back("shield.mesh.size_mm=" + format("%.10g", h));
-    overrides.push_back("min_elements_per_diameter=0");
+    // Exactly this mesh for every diameter, projectile included (projectile_elements_per_diameter
+    // 0: the projectile at the shield mesh), so one h describes each campaign's whole mesh, as
+    // Richardson's estimate needs, and the series refines projectile and shield together.
+    overrides.push_back("shield_mesh_mm=" + format("%.10g", h));
+    overrides.push_back("projectile_elements_per_diameter=0");
     overrides.push_back("name=" + spec.name + "-h" + format("%g", h));
     try {
       study.campaigns.push_back(load_campaign(spec.campaign_path, overrides));
@@ -99,6 +101,8 @@ json critical_diameter_json(const CriticalDiameterStudy& study) {
   j["campaign"] = study.spec.campaign_path;
   j["overrides"] = study.spec.overrides;
   j["sizes_mm"] = study.sizes_mm;
+  // The projectile rule every size's campaign ran with (prepare_critical_diameter).
+  j["projectile_mesh"] = "the shield mesh (projectile_elements_per_diameter = 0)";
   j["jobs"] = study.jobs;
   j["db"] = study.db_path;
   j["machine"] = study.machine;
@@ -166,12 +170,14 @@ std::vector<Block> critical_diameter_report(const json& doc, const std::string& 
   double runs_wall = 0;
   for (const json& row : doc.at("series"))
     for (const json& v : row["velocities"]) runs_wall += json_number(v, "wall_s").value_or(0.0);
-  setup +=
-      ", run once per mesh size (shield.mesh.size_mm, the campaign's refinement rule off); the runs behind the "
-      "brackets took " +
-      format("%.1f", runs_wall) + " s of wall time (column wall s: per size)" +
-      machine_text(doc.value("machine", json())) + "; this invocation " + format("%.1f", json_number(doc, "wall_s")) +
-      " s, " + std::to_string(doc.value("jobs", 1)) + " at a time (stored runs are reused).";
+  setup += ", run once per mesh size h (shield_mesh_mm = h; projectile: " +
+           doc.value("projectile_mesh", std::string("the shield mesh")) +
+           "); the runs behind the "
+           "brackets took " +
+           format("%.1f", runs_wall) + " s of wall time (column wall s: per size)" +
+           machine_text(doc.value("machine", json())) + "; this invocation " +
+           format("%.1f", json_number(doc, "wall_s")) + " s, " + std::to_string(doc.value("jobs", 1)) +
+           " at a time (stored runs are reused).";
   out.push_back(paragraph(setup));
   Table t;
   t.header = {"h mm", "V km/s", "d no fail mm", "d fail mm", "d_c mm",   "Christiansen mm",

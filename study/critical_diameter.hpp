@@ -1,8 +1,9 @@
 #pragma once
 // The critical diameter as a function of mesh size (issue 6, item 1): the same campaign (SPEC §6:
 // a bisection on the projectile diameter per velocity, campaign/) run once per mesh size, so the
-// bracket [d_no_fail, d_fail] and d_c can be read against the mesh. The campaign's own mesh rule
-// (refine small projectiles) is switched off so that each campaign runs at exactly its size.
+// bracket [d_no_fail, d_fail] and d_c can be read against the mesh. Each campaign runs at exactly
+// its size h: shield_mesh_mm = h, and the projectile rule off (projectile_elements_per_diameter
+// 0: the projectile at h as well), so the whole mesh refines together.
 #include <functional>
 #include <optional>
 #include <string>

@@ -21,6 +21,7 @@
 #include "campaign_spec.hpp"
 #include "input_hash.hpp"
 #include "json_reader.hpp"
+#include "real_shots.hpp"
 #include "run_key.hpp"
 #include "scene_io.hpp"
 #include "solver_build.hpp"
@@ -40,7 +41,7 @@ const std::string whipple_campaign = source_dir + "/configs/campaigns/whipple.js
 // The small real campaign of the tests: the monolithic shield at two velocities with a coarse
 // tolerance, the projectile four elements across (each run takes about a second).
 const std::vector<std::string> small_campaign = {"velocities_km_s=[3,7]", "tolerance_mm=0.4",
-                                                 "diameter_bracket_mm=[0.5,4]", "min_elements_per_diameter=4"};
+                                                 "diameter_bracket_mm=[0.5,4]", "projectile_elements_per_diameter=4"};
 
 fs::path scratch(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("hvi_test_campaign_" + name + "_" + std::to_string(getpid()));
@@ -143,14 +144,63 @@ TEST(CampaignSpec, BadInputNamesTheField) {
   EXPECT_EQ(config_error_field({"shield=no_such_scene.json"}), "shield");
   EXPECT_EQ(config_error_field({"shield.target.thickness_mm=-4"}), "shield.target.thickness_mm");
   EXPECT_EQ(config_error_field({"shield.classify.enabled=false"}), "shield.classify.enabled");
+  EXPECT_EQ(config_error_field({"shield_mesh_mm=0"}), "shield_mesh_mm");
+  EXPECT_EQ(config_error_field({"projectile_elements_per_diameter=-1"}), "projectile_elements_per_diameter");
+  EXPECT_EQ(config_error_field({"mesh_check=1"}), "mesh_check");
   EXPECT_EQ(config_error_field({}), "(accepted)");
+}
+
+// The old rule's key refined the whole scene; it is refused by name, with its replacement.
+TEST(CampaignSpec, TheOldMeshRuleKeyIsRefusedNamingItsReplacement) {
+  try {
+    load_campaign(monolithic_campaign, {"min_elements_per_diameter=8"});
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field, "min_elements_per_diameter");
+    EXPECT_NE(std::string(e.what()).find("projectile_elements_per_diameter"), std::string::npos) << e.what();
+  }
+}
+
+// Shield mesh precedence: the campaign's shield_mesh_mm, else the shield scene's mesh.size_mm, else
+// the default (0.25 mm); the resolved value is stored in the document.
+TEST(CampaignSpec, ShieldMeshComesFromTheCampaignThenTheShieldThenTheDefault) {
+  EXPECT_EQ(load_campaign(monolithic_campaign).mesh_rule.shield_mesh_mm, 0.25);  // the scene's own 0.25
+  EXPECT_EQ(load_campaign(monolithic_campaign, {"shield.mesh.size_mm=0.5"}).mesh_rule.shield_mesh_mm, 0.5);
+  const CampaignSpec both = load_campaign(monolithic_campaign, {"shield.mesh.size_mm=0.5", "shield_mesh_mm=1"});
+  EXPECT_EQ(both.mesh_rule.shield_mesh_mm, 1.0);
+  EXPECT_EQ(both.to_json()["shield_mesh_mm"], 1.0);
+  json doc = load_json_file(monolithic_campaign);
+  doc["shield"] = load_json_file(source_dir + "/configs/scenes/monolithic.json");
+  doc["shield"].erase("mesh");
+  EXPECT_EQ(campaign_from_json(doc, "").mesh_rule.shield_mesh_mm, default_shield_mesh_mm);
+  EXPECT_EQ(campaign_from_json(doc, "").mesh_rule.projectile_elements_per_diameter, 8.0);
+  EXPECT_FALSE(campaign_from_json(doc, "").mesh_check);
 }
 
 TEST(CampaignSpec, RunSceneAppliesTheMeshAndEndTimeRules) {
   const CampaignSpec whipple = load_campaign(whipple_campaign);
-  // Large projectile: the shield's own mesh size; small one: 8 elements across its diameter.
-  EXPECT_DOUBLE_EQ(campaign_run_scene(whipple, 7, 4.0)["mesh"]["size_mm"].get<double>(), 0.25);
-  EXPECT_NEAR(campaign_run_scene(whipple, 7, 1.0)["mesh"]["size_mm"].get<double>(), 0.125, 1e-12);
+  // The shield keeps one mesh for every diameter; the projectile gets the shield's size when large,
+  // 8 elements across its diameter when small.
+  for (const double d : {4.0, 1.0, 0.5}) {
+    EXPECT_DOUBLE_EQ(campaign_run_scene(whipple, 7, d)["mesh"]["size_mm"].get<double>(), 0.25) << d;
+    EXPECT_NEAR(campaign_run_scene(whipple, 7, d)["mesh"]["projectile_size_mm"].get<double>(), std::min(0.25, d / 8),
+                1e-12)
+        << d;
+  }
+  // The scene the solver reads: plates at size, the sphere at projectile_size.
+  const Scene small = scene_from_json(campaign_run_scene(whipple, 7, 1.0), "small");
+  EXPECT_DOUBLE_EQ(small.mesh.size, 0.25e-3);
+  EXPECT_NEAR(small.mesh.projectile_size, 0.125e-3, 1e-15);
+  // Projectile rule off: the projectile at the shield mesh. The mesh check's finer mesh halves the
+  // shield and keeps the rule.
+  const CampaignSpec off = load_campaign(whipple_campaign, {"projectile_elements_per_diameter=0"});
+  EXPECT_DOUBLE_EQ(campaign_run_scene(off, 7, 1.0)["mesh"]["projectile_size_mm"].get<double>(), 0.25);
+  const json finer = campaign_run_scene(whipple, 7, 1.6, finer_mesh(whipple.mesh_rule));
+  EXPECT_DOUBLE_EQ(finer["mesh"]["size_mm"].get<double>(), 0.125);
+  EXPECT_DOUBLE_EQ(finer["mesh"]["projectile_size_mm"].get<double>(), 0.125);  // min(0.125, 1.6 / 8 = 0.2)
+  // The run key follows the mesh: another shield or projectile mesh is another run.
+  EXPECT_NE(define_run(finer).key, define_run(campaign_run_scene(whipple, 7, 1.6)).key);
+  EXPECT_NE(define_run(campaign_run_scene(off, 7, 1.0)).key, define_run(campaign_run_scene(whipple, 7, 1.0)).key);
   // End time: standoff / (0.5 V) to cross, plus the shield's end_us after it.
   const double after = whipple.shield["time"]["end_us"].get<double>();
   EXPECT_NEAR(campaign_run_scene(whipple, 2, 4.0)["time"]["end_us"].get<double>(), 100.0 / 1.0 + after, 1e-3);
@@ -221,6 +271,111 @@ TEST(CampaignEndToEnd, SmallCampaignBracketsEachVelocityAndIsReusedWhole) {
   EXPECT_EQ(progress.find("->"), std::string::npos) << "a stored step was run again:\n" << progress;
   EXPECT_EQ(census(db, doc["campaign_id"].get<int>()).runs, before.runs);
   RecordProperty("first_campaign_s", std::to_string(first_s));
+}
+
+// hvi campaign --mesh-check: after the search, both bracket ends are rerun at half the shield mesh
+// (1 mm -> 0.5 mm here: one velocity, a loose tolerance, seconds in all), stored like every run and
+// shown in the BLE with mesh_sensitive = (an end's verdict changed); the same command again
+// simulates nothing.
+TEST(CampaignEndToEnd, MeshCheckRerunsTheBracketEndsAtHalfTheShieldMesh) {
+  const fs::path dir = scratch("mesh_check");
+  const fs::path db = dir / "hvi.db";
+  std::vector<std::string> args = {"campaign", monolithic_campaign,    "--db",        db.string(), "--jobs", "1",
+                                   "--out",    (dir / "out").string(), "--mesh-check"};
+  for (const char* s : {"velocities_km_s=[3]", "tolerance_mm=1", "diameter_bracket_mm=[0.5,4]", "shield_mesh_mm=1",
+                        "projectile_elements_per_diameter=4"}) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  ASSERT_EQ(run_hvi(args, dir / "campaign.log"), 0);
+  const json doc = ble_json(db, dir / "ble.json");
+  // The curve says its mesh.
+  EXPECT_EQ(doc["shield_mesh_mm"], 1.0);
+  EXPECT_EQ(doc["projectile_elements_per_diameter"], 4.0);
+  EXPECT_EQ(doc["mesh_check"], true);
+  ASSERT_EQ(doc["velocities"].size(), 1u);
+  const json& v = doc["velocities"][0];
+  ASSERT_TRUE(v["d_no_fail_mm"].is_number() && v["d_fail_mm"].is_number()) << v.dump(2);
+  const json& check = v["mesh_check"];
+  ASSERT_TRUE(check.is_object()) << v.dump(2);
+  EXPECT_EQ(check["shield_mesh_mm"], 0.5);
+
+  RunStore store(db.string());
+  const std::int64_t id = doc["campaign_id"].get<std::int64_t>();
+  // Every bisection step ran on the one shield mesh, the projectile by the rule.
+  for (const CampaignRun& step : store.runs_of(id, 3)) {
+    EXPECT_EQ(step.run.input["mesh"]["size_mm"], 1.0) << step.diameter_mm;
+    EXPECT_NEAR(step.run.input["mesh"]["projectile_size_mm"].get<double>(), std::min(1.0, step.diameter_mm / 4), 1e-4);
+  }
+  const std::vector<MeshCheckRun> checks = store.mesh_checks_of(id, 3);
+  ASSERT_EQ(checks.size(), 2u);
+  EXPECT_EQ(checks[0].end, BracketEnd::no_fail);
+  EXPECT_EQ(checks[1].end, BracketEnd::fail);
+  bool any_changed = false;
+  for (const MeshCheckRun& c : checks) {
+    const bool no_fail_end = c.end == BracketEnd::no_fail;
+    const std::string name = no_fail_end ? "d_no_fail" : "d_fail";
+    SCOPED_TRACE(name);
+    // The bracket end itself, rerun at the finer mesh (the projectile by the same rule) and stored.
+    EXPECT_EQ(c.diameter_mm, v[name + "_mm"].get<double>());
+    EXPECT_EQ(c.shield_mesh_mm, 0.5);
+    EXPECT_EQ(c.run.input["mesh"]["size_mm"], 0.5);
+    EXPECT_NEAR(c.run.input["mesh"]["projectile_size_mm"].get<double>(), std::min(0.5, c.diameter_mm / 4), 1e-4);
+    ASSERT_TRUE(store.find_run(c.run.input_hash));
+    EXPECT_EQ(store.find_run(c.run.input_hash)->id, c.run.id);
+    ASSERT_EQ(c.run.status, "ok") << c.run.error;
+    // The BLE carries its outcome, and whether the verdict changed from the end's own.
+    const json& end = check[name];
+    ASSERT_TRUE(end.is_object()) << check.dump(2);
+    EXPECT_EQ(end["run_id"], c.run.id);
+    EXPECT_EQ(end["diameter_mm"], c.diameter_mm);
+    EXPECT_EQ(end["outcome"], c.run.outcome);
+    const bool fails = c.run.outcome == "perforation" || c.run.outcome == "spall";
+    const bool changed = no_fail_end ? fails : !fails;
+    EXPECT_EQ(end["verdict_changed"], changed);
+    any_changed = any_changed || changed;
+  }
+  EXPECT_EQ(check["mesh_sensitive"], any_changed);
+  std::ifstream table(dir / "campaign.log");
+  const std::string text((std::istreambuf_iterator<char>(table)), {});
+  EXPECT_NE(text.find("mesh: shield 1 mm, projectile min(1 mm, d / 4)"), std::string::npos) << text;
+  EXPECT_NE(text.find("mesh check: bracket ends rerun at shield 0.5 mm"), std::string::npos) << text;
+
+  // Again: the same campaign, every run (the mesh check's too) found stored.
+  ASSERT_EQ(run_hvi(args, dir / "campaign2.log"), 0);
+  EXPECT_EQ(ble_json(db, dir / "ble2.json")["velocities"], doc["velocities"]);
+  std::ifstream err(dir / "campaign2.log.err");
+  const std::string progress((std::istreambuf_iterator<char>(err)), {});
+  EXPECT_EQ(progress.find("->"), std::string::npos) << "a stored run was run again:\n" << progress;
+  fs::remove_all(dir);
+}
+
+// Real shots: the shield mesh is the scene's for every shot, refined (once, from the bumper's
+// thickness) only where the bumper would get fewer than 3 elements; the projectile by the rule.
+TEST(RealShots, ShieldMeshFollowsTheBumperNotTheDiameter) {
+  const json whipple = load_json_file(source_dir + "/configs/scenes/whipple.json");
+  RealShot shot;
+  shot.source = "test";
+  shot.shot_id = "1";
+  shot.projectile_material = "aa6061-t6";
+  shot.projectile_density_g_cm3 = 2.7;
+  shot.velocity_km_s = 7;
+  shot.standoff_mm = 100;
+  shot.wall_thickness_mm = 3.2;
+  shot.bumper_thickness_mm = 1.2;
+  for (const double d : {0.8, 4.0}) {
+    shot.diameter_mm = d;
+    const json scene = real_shot_scene(whipple, shot);
+    EXPECT_DOUBLE_EQ(scene["mesh"]["size_mm"].get<double>(), 0.25) << d;
+    EXPECT_NEAR(scene["mesh"]["projectile_size_mm"].get<double>(), std::min(0.25, d / 8), 1e-12) << d;
+  }
+  shot.bumper_thickness_mm = 0.6;  // 0.25 mm would give 2.4 elements through it
+  for (const double d : {0.8, 4.0}) {
+    shot.diameter_mm = d;
+    const json scene = real_shot_scene(whipple, shot);
+    EXPECT_DOUBLE_EQ(scene["mesh"]["size_mm"].get<double>(), 0.2) << d;
+    EXPECT_NEAR(scene["mesh"]["projectile_size_mm"].get<double>(), std::min(0.2, d / 8), 1e-12) << d;
+  }
 }
 
 // A stored campaign is resumed only by the solver build that made its steps (campaign/run_key.hpp):

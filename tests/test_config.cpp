@@ -200,6 +200,7 @@ TEST(ConfigScene, DefaultSceneLoadsInSI) {
 
   EXPECT_DOUBLE_EQ(s.mesh.size, 0.25e-3);
   EXPECT_DOUBLE_EQ(s.mesh.max_size, 2e-3);
+  EXPECT_DOUBLE_EQ(s.mesh.projectile_size, 0);  // the projectile at size_mm
   EXPECT_TRUE(s.time.relative_to_impact);
   EXPECT_DOUBLE_EQ(s.time.end, 5e-6);
   ASSERT_EQ(s.time.snapshots.size(), 3u);
@@ -264,6 +265,8 @@ TEST(ConfigScene, OutOfRangeRefused) {
   expect_scene_refused([](json& s) { s["solver"]["particles_per_element"] = 2; }, "solver.particles_per_element",
                        "must be 1, 4 or 9");
   expect_scene_refused([](json& s) { s["mesh"]["size_mm"] = 0; }, "mesh.size_mm", "> 0");
+  expect_scene_refused([](json& s) { s["mesh"]["projectile_size_mm"] = -0.1; }, "mesh.projectile_size_mm", ">= 0");
+  expect_scene_refused([](json& s) { s["mesh"]["projectile_size_mm"] = 51; }, "mesh.projectile_size_mm", "<= 50");
   expect_scene_refused([](json& s) { s["time"]["end_us"] = 0; }, "time.end_us", "> 0");
   expect_scene_refused([](json& s) { s["time"]["snapshots_us"] = {4, 3}; }, "time.snapshots_us[1]", "increase");
   expect_scene_refused([](json& s) { s["target"]["thickness_mm"] = 1e300; }, "target.thickness_mm", "<= 500");

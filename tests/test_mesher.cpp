@@ -337,6 +337,38 @@ TEST(Mesher, BuildMeshFromScene) {
   EXPECT_NEAR(sphere_zmin, 0.05e-3, 1e-12);
 }
 
+// mesh.projectile_size meshes the sphere alone; the plate keeps mesh.size (a campaign's one shield
+// mesh for every diameter, campaign/mesh_rule.hpp).
+TEST(Mesher, ProjectileSizeMeshesOnlyTheSphere) {
+  Scene scene;
+  PartSpec sphere;
+  sphere.shape = Shape::sphere;
+  sphere.diameter = kProjectileDiameter;
+  sphere.center_z = 0.5 * kProjectileDiameter + 0.05e-3;
+  PartSpec plate;
+  plate.shape = Shape::plate;
+  plate.thickness = 0.968e-3;
+  plate.radius = 20e-3;
+  plate.front_z = 0.0;
+  scene.parts = {sphere, plate};
+  scene.mesh.size = 0.5e-3;
+  scene.mesh.projectile_size = 0.25e-3;
+
+  const Mesh mesh = build_mesh(scene);
+  Mesh fine_sphere, plate_alone;
+  add_sphere(fine_sphere, 0, sphere.diameter, sphere.center_z, scene.mesh.projectile_size);
+  add_plate(plate_alone, 1, plate.thickness, plate.radius, plate.front_z, scene.mesh, 1.5 * kProjectileDiameter);
+  EXPECT_EQ(std::count(mesh.elem_part.begin(), mesh.elem_part.end(), 0), fine_sphere.num_elems());
+  EXPECT_EQ(std::count(mesh.elem_part.begin(), mesh.elem_part.end(), 1), plate_alone.num_elems());
+  // 0 (the default) is the plates' size.
+  scene.mesh.projectile_size = 0;
+  Mesh coarse_sphere;
+  add_sphere(coarse_sphere, 0, sphere.diameter, sphere.center_z, scene.mesh.size);
+  const Mesh same = build_mesh(scene);
+  EXPECT_EQ(std::count(same.elem_part.begin(), same.elem_part.end(), 0), coarse_sphere.num_elems());
+  EXPECT_LT(coarse_sphere.num_elems(), fine_sphere.num_elems());
+}
+
 // ~100k-element meshes are built in milliseconds (the mesher is never the bottleneck of a run).
 TEST(Mesher, LargeMeshIsFast) {
   const double size = kProjectileDiameter / 400;  // ~94k elements

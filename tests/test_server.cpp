@@ -244,7 +244,7 @@ json tiny_campaign(const std::string& name) {
           {"velocities_km_s", {3, 6}},
           {"diameter_bracket_mm", {1, 4}},
           {"tolerance_mm", 1.0},
-          {"min_elements_per_diameter", 0}};
+          {"projectile_elements_per_diameter", 0}};
 }
 
 // One scene for POST /api/runs: the monolithic shield, coarse, at the given diameter.
@@ -308,6 +308,11 @@ TEST(Server, CampaignOverHttpMatchesTheCommandLine) {
   std::printf("tiny campaign over HTTP: %.2f s from POST to done\n", campaign_s);
   EXPECT_EQ(status["progress"]["velocities_total"], 2);
   EXPECT_EQ(status["progress"]["velocities_done"], 2);
+  // The status says the mesh every run had: the shield scene's 1 mm (the campaign gives none), the
+  // projectile at the shield's (rule off), no mesh check asked.
+  EXPECT_EQ(status["shield_mesh_mm"], 1.0);
+  EXPECT_EQ(status["projectile_elements_per_diameter"], 0.0);
+  EXPECT_EQ(status["mesh_check"], false);
   ASSERT_EQ(status["velocities"].size(), 2u);
   int steps = 0;
   for (const json& v : status["velocities"]) {
@@ -478,6 +483,9 @@ TEST(Server, BadAndHostileRequestsGetTheirStatusAndTheServerStaysHealthy) {
   expect_error(post(port, "/api/campaigns", with("velocities_km_s", 7), auth), 400, "velocities_km_s",
                "number for a list");
   expect_error(post(port, "/api/campaigns", with("colour", "red"), auth), 400, "colour", "unknown key");
+  expect_error(post(port, "/api/campaigns", with("mesh_check", "yes"), auth), 400, "mesh_check", "string for a flag");
+  expect_error(post(port, "/api/campaigns", with("min_elements_per_diameter", 8), auth), 400,
+               "min_elements_per_diameter", "the replaced mesh rule");
   expect_error(post(port, "/api/campaigns", with("name", "../../etc"), auth), 400, "name", "path in a name");
   {
     json doc = good;
@@ -661,7 +669,7 @@ json killable_campaign() {
           {"velocities_km_s", {2, 3, 4, 5}},
           {"diameter_bracket_mm", {0.5, 4}},
           {"tolerance_mm", 0.25},
-          {"min_elements_per_diameter", 0}};
+          {"projectile_elements_per_diameter", 0}};
 }
 
 TEST(Server, KilledMidCampaignTheRestartedServerCompletesItWithEveryRunStoredOnce) {
@@ -739,7 +747,7 @@ json slow_campaign(const std::string& name) {
           {"velocities_km_s", {0.5, 0.52, 0.54, 0.56, 0.58, 0.6}},
           {"diameter_bracket_mm", {0.5, 1.5}},
           {"tolerance_mm", 0.1},
-          {"min_elements_per_diameter", 0}};
+          {"projectile_elements_per_diameter", 0}};
 }
 
 TEST(Server, CancelStopsRunningSolvesPromptlyAndKeepsStoredRuns) {

@@ -152,7 +152,8 @@ TEST_F(StoreTest, SchemaCreationIsIdempotent) {
   Statement journal(db, "PRAGMA journal_mode");
   ASSERT_TRUE(journal.step());
   EXPECT_EQ(journal.column_text(0), "wal");
-  for (const char* table : {"campaigns", "campaign_velocities", "runs", "campaign_runs", "work_queue"}) {
+  for (const char* table :
+       {"campaigns", "campaign_velocities", "runs", "campaign_runs", "campaign_mesh_checks", "work_queue"}) {
     Statement exists(db, "SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = ?1");
     exists.bind(1, table);
     ASSERT_TRUE(exists.step());

@@ -15,6 +15,7 @@
 
 #include "cli_support.hpp"
 #include "convergence.hpp"
+#include "critical_diameter.hpp"
 #include "json_reader.hpp"
 #include "output_files.hpp"
 #include "richardson.hpp"
@@ -331,4 +332,24 @@ TEST(StudyCommand, SweepConvergenceAndReportWriteTheirFiles) {
   EXPECT_NE(md.find("](conv/convergence.svg)"), std::string::npos);
   EXPECT_NE(html.find("<svg"), std::string::npos);  // plots inlined
   EXPECT_NE(html.find("<table>"), std::string::npos);
+}
+
+// The critical-diameter study runs the campaign once per size h with the whole mesh at h: the
+// campaign's shield_mesh_mm = h and the projectile at the shield's size (its rule off), which the
+// study's document says.
+TEST(CriticalDiameterStudy, EachCampaignRunsShieldAndProjectileAtItsSize) {
+  const std::string path = std::string(HVI_SOURCE_DIR) + "/configs/studies/critical_diameter_whipple_7kms.json";
+  const hvi::study::CriticalDiameterStudy study =
+      hvi::study::prepare_critical_diameter(hvi::study::critical_diameter_from_json(hvi::load_json_file(path), path));
+  ASSERT_EQ(study.campaigns.size(), study.sizes_mm.size());
+  for (std::size_t i = 0; i < study.campaigns.size(); ++i) {
+    const hvi::CampaignSpec& c = study.campaigns[i];
+    EXPECT_EQ(c.mesh_rule.shield_mesh_mm, study.sizes_mm[i]);
+    EXPECT_EQ(c.mesh_rule.projectile_elements_per_diameter, 0.0);
+    const nlohmann::json scene = hvi::campaign_run_scene(c, 7, 1.0);
+    EXPECT_DOUBLE_EQ(scene["mesh"]["size_mm"].get<double>(), study.sizes_mm[i]);
+    EXPECT_DOUBLE_EQ(scene["mesh"]["projectile_size_mm"].get<double>(), study.sizes_mm[i]);
+  }
+  EXPECT_NE(hvi::study::critical_diameter_json(study).value("projectile_mesh", "").find("shield mesh"),
+            std::string::npos);
 }
