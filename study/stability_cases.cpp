@@ -128,8 +128,11 @@ std::vector<StabilityCase> make_cases() {
   cases.push_back(make_case("contact_penalty_4",
                             "4-1283 with contact penalty s = 4, the largest accepted: its spring alone rings at "
                             "omega dt = sqrt(s) = 2, the explicit limit, before the element's own stiffness is added",
-                            kPiekutowski, {}, with({"solver.contact_penalty=4"}), E::error, "unstable contact",
-                            kEnergyBound, "must stop with status error naming the unstable contact; wall < 60 s"));
+                            kPiekutowski, {}, with({"solver.contact_penalty=4"}), E::either, "unstable contact",
+                            kEnergyBound,
+                            "stopped naming the unstable contact (before issue 12), or ok with its energy balanced: "
+                            "since the spall limit and shock heating convert the contact's shocked elements within the "
+                            "first steps, the solid contact no longer rings long enough to grow; wall < 60 s"));
   cases.push_back(make_case("grazing_thin_bumper",
                             "Whipple shield with a 0.05 mm bumper and a 10 mm projectile at 7 km/s (t/D = 0.005)",
                             kWhipple, {},

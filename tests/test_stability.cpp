@@ -95,11 +95,12 @@ TEST(Stability, TinyElementsContact) { EXPECT_EQ(run_case("tiny_elements_contact
 
 // Before the no-sound-speed conversion this run stopped at step 19 with "non-finite energy": a
 // 0.05 mm element crushed to mu ~ 2 had a negative Mie-Grueneisen tangent, a NaN sound speed, and
-// NaN hourglass forces on its nodes the next step.
+// NaN hourglass forces on its nodes the next step. Since issue 12 the shock heats those elements
+// past Tc first, so they convert by temperature before the safeguard is needed.
 TEST(Stability, TinyElementsContact20KmS) {
   const StudyRun run = run_case("tiny_elements_contact_20_km_s");
   EXPECT_EQ(run.result.status, hvi::RunStatus::ok);
-  EXPECT_GT(run.result.converted_no_sound_speed, 0);
+  EXPECT_GT(run.result.converted_elements, 0);
 }
 
 // Marginal (0.91 of the stability bound): either honest ending passes run_case; an error must name
@@ -111,15 +112,18 @@ TEST(Stability, ContactPenalty2) {
   }
 }
 
-TEST(Stability, ContactPenalty4StopsWithAReason) {
+// At the explicit limit: an error must come within the first few hundred steps (the monitor does
+// not let an unstable contact run on) and report no measurement; an ok run must balance its energy
+// (run_case). Since issue 12 the shocked contact elements convert (spall limit, shock heating)
+// before the solid contact's ringing grows, and the run ends ok.
+TEST(Stability, ContactPenalty4StopsWithAReasonOrBalances) {
   const StudyRun run = run_case("contact_penalty_4");
-  EXPECT_EQ(run.result.status, hvi::RunStatus::error);
-  EXPECT_EQ(run.result.stop_reason, hvi::StopReason::error);
-  // Stopped within the first few hundred steps, long before the end: the monitor does not let an
-  // unstable contact run on.
-  EXPECT_LT(run.result.steps, 1000);
-  const nlohmann::json j = hvi::to_json(run.result);
-  EXPECT_TRUE(j["measurements"]["residual_velocity_pct"].is_null());
+  if (run.result.status == hvi::RunStatus::error) {
+    EXPECT_EQ(run.result.stop_reason, hvi::StopReason::error);
+    EXPECT_LT(run.result.steps, 1000);
+    const nlohmann::json j = hvi::to_json(run.result);
+    EXPECT_TRUE(j["measurements"]["residual_velocity_pct"].is_null());
+  }
 }
 
 TEST(Stability, GrazingThinBumper) {
