@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "equation_of_state.hpp"
+#include "part_model.hpp"
 #include "simulation.hpp"
 #include "test_support.hpp"
 
@@ -79,6 +81,35 @@ TEST(Verification, ConfinedColumnWaveSpeed) {
 // same at 6.7 km/s (Piekutowski's speed, ~90 GPa) checks that the penalty contact is stiff enough
 // to carry a hypervelocity shock: a soft contact caps the pressure far below the Hugoniot.
 namespace {
+// Temperature on the Mie–Grüneisen Hugoniot (issue 12's shock heating): along it the energy is
+// e_H = p_H (v0 - v) / 2, and c_v dT = de_H + p_H dv - c_v Gamma T dv / v (T ds = de + p dv, with
+// (dp/dT)_v = Gamma c_v / v). Integrated in mu from the unshocked state (RK2, 20000 steps) to the
+// compression whose pressure is p; p_H = A / (1 - B mu / (2 (1 + mu))) from P = A + B E_v.
+double hugoniot_temperature(const EosModel& eos, double cv, double t0, double p_target) {
+  const double v0 = 1.0 / eos.rho0;
+  auto p_h = [&](double mu) {
+    const EosCoefficients c = eos_coefficients(eos, mu);
+    return c.A / (1.0 - c.B * mu / (2.0 * (1.0 + mu)));
+  };
+  auto v_of = [&](double mu) { return v0 / (1.0 + mu); };
+  auto e_h = [&](double mu) { return 0.5 * p_h(mu) * (v0 - v_of(mu)); };
+  auto slope = [&](double mu, double t, double dmu) {  // dT over [mu, mu + dmu] at temperature t
+    const double dv = v_of(mu + dmu) - v_of(mu), vm = 0.5 * (v_of(mu + dmu) + v_of(mu));
+    const double pm = 0.5 * (p_h(mu) + p_h(mu + dmu));
+    return (e_h(mu + dmu) - e_h(mu) + pm * dv) / cv - eos_gruneisen(eos, mu + 0.5 * dmu) * t * dv / vm;
+  };
+  double mu = 0, t = t0;
+  const int steps = 20000;
+  double mu_end = 0;
+  while (p_h(mu_end) < p_target) mu_end += 1e-4;
+  const double dmu = mu_end / steps;
+  for (int i = 0; i < steps; ++i, mu += dmu) {
+    const double k1 = slope(mu, t, dmu);
+    t += 0.5 * (k1 + slope(mu, t + k1, dmu));
+  }
+  return t;
+}
+
 void check_flyer_plate(double impact_speed, double end_us, double depth_min_mm, double depth_max_mm) {
   Scene scene = test::blocks_scene("flyer-plate", end_us);
   auto flyer = block("flyer", 0, 0.5, 0.0, 4.0, 2, 32, EosKind::mie_gruneisen, StrengthKind::mjc);
@@ -96,7 +127,7 @@ void check_flyer_plate(double impact_speed, double end_us, double depth_min_mm, 
   // ahead of the release from the flyer's rear face at the end time.
   const ElementStore& e = sim.state().elems;
   const NodeStore& n = sim.state().nodes;
-  double sum = 0, particle_velocity = 0;
+  double sum = 0, particle_velocity = 0, temperature = 0;
   int count = 0;
   for (int k = 0; k < e.size(); ++k) {
     if (e.part[k] != 1) continue;
@@ -107,6 +138,7 @@ void check_flyer_plate(double impact_speed, double end_us, double depth_min_mm, 
     }
     if (zc < -depth_max_mm * 1e-3 || zc > -depth_min_mm * 1e-3) continue;
     sum += e.pressure[k];
+    temperature += e.temperature[k];
     particle_velocity += -vz;
     ++count;
   }
@@ -117,6 +149,14 @@ void check_flyer_plate(double impact_speed, double end_us, double depth_min_mm, 
               p / 1e9, hugoniot / 1e9, 100 * (p / hugoniot - 1), up_measured);
   EXPECT_NEAR(p, hugoniot, 0.03 * hugoniot);
   EXPECT_NEAR(up_measured, up, 0.02 * up);
+  // The shocked temperature: the bulk viscosity's work is the shock's entropy (material_point.hpp),
+  // plus the plastic work the Hugoniot of a fluid leaves out (a few K at these pressures).
+  const PartModel model = part_models(scene)[1];
+  const double t_h = hugoniot_temperature(model.eos, model.specific_heat, 293.0, hugoniot);
+  const double t_measured = temperature / count;
+  std::printf("V %.0f m/s: plateau temperature %.0f K, Hugoniot temperature %.0f K (%.2f%%)\n", impact_speed,
+              t_measured, t_h, 100 * (t_measured / t_h - 1));
+  EXPECT_NEAR(t_measured, t_h, 0.05 * (t_h - 293.0));
 }
 }  // namespace
 
