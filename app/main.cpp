@@ -94,9 +94,8 @@ void print_summary(const hvi::RunResult& r) {
               format_value(m.front_velocity_pct, " %").c_str());
   std::printf("hole diameter     %s\n", format_value(m.hole_diameter_mm, " mm").c_str());
   std::printf("cloud diameter    %s\n", format_value(m.cloud_diameter_mm, " mm").c_str());
-  std::printf("converted         %s (by temperature: %s, by spall: %s)\n", format_value(m.converted_pct, " %").c_str(),
-              format_value(m.converted_by_temperature_pct, " %").c_str(),
-              format_value(m.converted_by_spall_pct, " %").c_str());
+  std::printf("converted         %s (by temperature: %s)\n", format_value(m.converted_pct, " %").c_str(),
+              format_value(m.converted_by_temperature_pct, " %").c_str());
   for (const std::string& w : r.warnings) std::printf("warning           %s\n", w.c_str());
   std::printf("hdf5              %s\n", r.hdf5_path.empty() ? "(none)" : r.hdf5_path.c_str());
 }

@@ -12,7 +12,7 @@ namespace hvi {
 // Why an element is converted: a failure criterion, one of the safeguards that keep the mesh
 // integrable (issue 6: conversion rather than a crash), or a caller's request.
 enum class ConversionCause : std::uint8_t {
-  failure_criterion,  // Cockcroft–Latham, spall or temperature (the FailureMode says which)
+  failure_criterion,  // Cockcroft–Latham or temperature (the FailureMode says which)
   folded,  // a corner folded: the element cannot be integrated
   crushed,  // lost more than a quarter of its volume in one step
   small_step,  // its own step fell below solver.erosion_dt_ratio of the first

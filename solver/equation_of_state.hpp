@@ -15,6 +15,8 @@ struct EosModel {
   double bulk_modulus = 0;  // linear: P = K mu
   double rho0_c0_sq = 0;  // Mie–Grüneisen: rho0 c0^2
   double s = 0, gamma0 = 0, a = 0;
+  // Spall strength (Pa): the tension the material sustains, p >= -tension_limit (0: unlimited).
+  double tension_limit = 0;
 
   static EosModel from(const Material& m, EosKind kind) {
     EosModel e;
@@ -25,6 +27,7 @@ struct EosModel {
     e.s = m.mie_gruneisen.s;
     e.gamma0 = m.mie_gruneisen.gamma0;
     e.a = m.mie_gruneisen.a;
+    e.tension_limit = m.spall_strength;
     return e;
   }
 
@@ -73,6 +76,10 @@ inline double eos_gruneisen(const EosModel& eos, double mu) {
 
 // Energy-consistent pressure update over one step (trapezoidal p dV work):
 //   E_new = E* - p_new dV / 2,  p_new = A + B E_new / V0   =>   p_new = (A + B E*/V0) / (1 + B dV / (2 V0))
+// The tension is cut off at the spall strength, p_new >= -tension_limit (issue 12): past it the
+// material opens (voids grow) at the tension it can carry instead of storing more; the work
+// stays consistent, E_new = E* - p_new dV / 2 with the capped pressure, and the separation itself
+// is the Cockcroft–Latham damage's to decide (it grows fastest under that tension).
 // E_star: energy (per radian) after deviatoric and viscous work and the old half of the p dV work.
 struct PressureUpdate {
   double pressure;
@@ -81,7 +88,8 @@ struct PressureUpdate {
 
 inline PressureUpdate update_pressure(const EosModel& eos, double mu, double E_star, double dV, double V0) {
   const EosCoefficients c = eos_coefficients(eos, mu);
-  const double p = (c.A + c.B * E_star / V0) / (1.0 + c.B * dV / (2.0 * V0));
+  double p = (c.A + c.B * E_star / V0) / (1.0 + c.B * dV / (2.0 * V0));
+  if (eos.tension_limit > 0.0 && p < -eos.tension_limit) p = -eos.tension_limit;
   return {p, E_star - 0.5 * p * dV};
 }
 

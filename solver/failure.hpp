@@ -1,6 +1,6 @@
 #pragma once
-// Element failure (SPEC §1): Cockcroft–Latham damage, the spall (tensile pressure) limit or a
-// critical temperature, whichever comes first. Pure functions of a material point's stress and history, shared by every formulation.
+// Element failure (SPEC §1): Cockcroft–Latham damage or a critical temperature, whichever comes
+// first. Pure functions of a material point's stress and history, shared by every formulation.
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -22,25 +22,23 @@ inline double cockcroft_latham_increment(double sigma_1, double plastic_strain_i
   return sigma_1 > 0.0 ? sigma_1 * plastic_strain_increment / wc : 0.0;
 }
 
-// The failure criteria read at a material point (SPEC §1), each already regularised over the
-// material length where the part has one (failure_check.hpp).
-struct FailureInputs {
-  double damage = 0;  // Cockcroft–Latham omega
-  double pressure = 0;  // Pa, positive in compression
-  double temperature = 0;  // K
-};
+// The critical temperature at density ratio eta = rho / rho0: melting rises with compression, and
+// Tc = 0.9 Tm (SPEC §1) scales with it as the melt temperature does in the Steinberg–Cochran–Guinan
+// (Lindemann) law, Tm(eta) = Tm0 exp(2a (1 - 1/eta)) eta^(2 (Gamma0 - a - 1/3)), with the
+// equation of state's own Gamma0 and a (Steinberg, Cochran & Guinan, J. Appl. Phys. 51 (1980)
+// 1498). A shocked element is not molten at 3000 K under 90 GPa (the law gives 3.6 Tc there); it
+// melts on release, and converting it then lets its particles keep the release's velocity instead
+// of the shock's (docs/studies/temperature_failure.md). gamma0 = 0 (no Grüneisen EOS): Tc itself.
+inline double critical_temperature_at(double tc, double eta, double gamma0, double a) {
+  if (!(gamma0 > 0.0) || !(eta > 0.0)) return tc;
+  return tc * std::exp(2.0 * a * (1.0 - 1.0 / eta)) * std::pow(eta, 2.0 * (gamma0 - a - 1.0 / 3.0));
+}
 
-struct FailureLimits {
-  double critical_temperature = 0;  // Tc, K
-  double spall_strength = 0;  // Pa; 0: no tensile limit
-};
-
-// Which criterion fails the point now, if any: damage first, then the tensile (spall) limit of the
-// equation of state, then temperature.
-inline std::optional<FailureMode> failure_criterion(const FailureInputs& in, const FailureLimits& limits) {
-  if (in.damage >= 1.0) return FailureMode::cockcroft_latham;
-  if (limits.spall_strength > 0.0 && in.pressure <= -limits.spall_strength) return FailureMode::spall;
-  if (in.temperature >= limits.critical_temperature) return FailureMode::temperature;
+// Which criterion fails the point now, if any: damage first, then temperature (SPEC §1). The
+// damage is the one regularised over the part's material length (failure_check.hpp).
+inline std::optional<FailureMode> failure_criterion(double damage, double temperature, double critical_temperature) {
+  if (damage >= 1.0) return FailureMode::cockcroft_latham;
+  if (temperature >= critical_temperature) return FailureMode::temperature;
   return std::nullopt;
 }
 

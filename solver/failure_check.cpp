@@ -25,12 +25,11 @@ void FailureCheck::run(State& s, FailedElements& failed) {
     if (!elems.alive[e] || listed_[e]) continue;
     if (any_dormant && s.dormant.asleep(elems.part[e])) continue;
     const PartModel& model = models_[elems.part[e]];
-    FailureInputs in{elems.damage[e], elems.pressure[e], elems.temperature[e]};
-    if (average_.averages(e)) {
-      in.damage = average_.mean(elems.damage, e);
-      in.pressure = average_.mean_alive(elems.pressure, elems.alive, e);
-    }
-    if (const auto mode = failure_criterion(in, {model.critical_temperature, model.spall_strength}))
+    const double damage = average_.averages(e) ? average_.mean(elems.damage, e) : elems.damage[e];
+    const bool gruneisen = model.eos.kind == EosKind::mie_gruneisen;
+    const double tc = critical_temperature_at(model.critical_temperature, elems.volume0[e] / elems.volume[e],
+                                              gruneisen ? model.eos.gamma0 : 0.0, model.eos.a);
+    if (const auto mode = failure_criterion(damage, elems.temperature[e], tc))
       failed.add(e, *mode, ConversionCause::failure_criterion);
   }
 }

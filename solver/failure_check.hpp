@@ -1,7 +1,7 @@
 #pragma once
 // Phase 4b of a cycle, after the element update: the failure criteria (failure.hpp) of every live
-// element, read through the non-local average of its part's material length (nonlocal_average.hpp)
-// once every element's damage and pressure are at n+1. Failed elements are listed for conversion
+// element, its damage read through the non-local average over its part's material length
+// (nonlocal_average.hpp) once every element's damage is at n+1. Failed elements are listed for conversion
 // after any the update's safeguards listed.
 #include <cstdint>
 #include <vector>

@@ -35,11 +35,10 @@ struct Material {
   double critical_temperature = 0;  // Tc, K (failure by temperature, issue 3)
   double thermal_expansion = 0;  // alpha, 1/K (carried for completeness; no thermal strain model)
   double cockcroft_latham_wc = 0;  // Wc, Pa (failure, issue 3)
-  // Spall strength, Pa: the equation of state's tensile limit; an element whose (regularised)
-  // pressure falls below -spall_strength fails (issue 12). 0: no tensile limit.
+  // Spall strength, Pa: the equation of state's tension cutoff, p >= -spall_strength (issue 12).
+  // 0: no tensile limit.
   double spall_strength = 0;
-  // Material length, m, over which damage and pressure are averaged before the failure criteria
-  // read them (non-local regularisation, issue 12; docs/solver.md). 0: local.
+  // Material length, m, over which the damage is averaged before the failure criterion reads it (non-local regularisation, issue 12; docs/solver.md). 0: local.
   double regularisation_length = 0;
   JohnsonCookParams strength;
   MieGruneisenParams mie_gruneisen;

@@ -65,16 +65,14 @@ Measurements measure(const Scene& scene, const State& s) {
     if (mass > 0 && speed > 0) m.residual_velocity_pct = 100.0 * direction * (momentum / mass) / speed;
 
     // Converted mass: % of the projectile's mass that became particles by a failure criterion or
-    // by folding, and % of that which failed by temperature and by the tensile limit.
+    // by folding, and % of that which failed by temperature.
     double initial = 0;
     for (int e = 0; e < elems.size(); ++e)
       if (elems.part[e] == projectile) initial += elems.mass[e];
     if (initial > 0) {
       m.converted_pct = 100.0 * particle_mass / initial;
-      if (particle_mass > 0) {
+      if (particle_mass > 0)
         m.converted_by_temperature_pct = 100.0 * s.converted_mass(projectile, FailureMode::temperature) / particle_mass;
-        m.converted_by_spall_pct = 100.0 * s.converted_mass(projectile, FailureMode::spall) / particle_mass;
-      }
     }
 
     // Debris-cloud diameter (docs/measurements.md): the cloud's front is where 98% of the

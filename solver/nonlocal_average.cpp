@@ -99,15 +99,4 @@ double NonlocalAverage::mean(const std::vector<double>& field, int e) const {
   return sum / weights;
 }
 
-double NonlocalAverage::mean_alive(const std::vector<double>& field, const std::vector<std::uint8_t>& alive,
-                                   int e) const {
-  double sum = 0, weights = 0;
-  for (int k = offset_[e]; k < offset_[e + 1]; ++k) {
-    if (!alive[neighbour_[k]]) continue;
-    sum += weight_[k] * field[neighbour_[k]];
-    weights += weight_[k];
-  }
-  return weights > 0.0 ? sum / weights : field[e];
-}
-
 }  // namespace hvi

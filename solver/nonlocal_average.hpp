@@ -7,7 +7,6 @@
 // at or coarser than l stay local, and a finer mesh averages over the same physical area as an
 // element of size l would (Pijaudier-Cabot & Bazant, J. Eng. Mech. 113 (1987) 1512, with a
 // top-hat window: the damage is evaluated on a fixed length instead of one element).
-#include <cstdint>
 #include <vector>
 
 #include "state.hpp"
@@ -25,10 +24,8 @@ class NonlocalAverage {
   bool averages(int e) const { return offset_[e + 1] > offset_[e]; }
 
   // Weighted mean of field over e's neighbourhood (all neighbours: a removed element keeps the
-  // value it failed with, as damage does).
+  // damage it failed with, so a crack's tip still sees the crack).
   double mean(const std::vector<double>& field, int e) const;
-  // The same over the neighbours still alive (a removed element carries no pressure).
-  double mean_alive(const std::vector<double>& field, const std::vector<std::uint8_t>& alive, int e) const;
 
   // Neighbours of e (itself included), for tests and diagnostics.
   int neighbour_count(int e) const { return offset_[e + 1] - offset_[e]; }

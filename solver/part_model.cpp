@@ -12,7 +12,6 @@ std::vector<PartModel> part_models(const Scene& scene) {
     m.shear_modulus = part.material.shear_modulus();
     m.cockcroft_latham_wc = part.material.cockcroft_latham_wc;
     m.critical_temperature = part.material.critical_temperature;
-    m.spall_strength = part.material.spall_strength;
     m.regularisation_length = part.material.regularisation_length;
     m.specific_heat = part.material.specific_heat;
     models.push_back(m);

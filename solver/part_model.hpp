@@ -16,7 +16,6 @@ struct PartModel {
   double shear_modulus = 0;
   double cockcroft_latham_wc = 0;  // Pa
   double critical_temperature = 0;  // K
-  double spall_strength = 0;  // Pa (0: no tensile limit)
   double regularisation_length = 0;  // m (0: local failure criteria)
   double specific_heat = 0;  // J/(kg K), for the shock heating of the temperature
 };

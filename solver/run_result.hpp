@@ -55,7 +55,6 @@ struct Measurements {
   std::optional<double> cloud_diameter_mm;
   std::optional<double> converted_pct;
   std::optional<double> converted_by_temperature_pct;
-  std::optional<double> converted_by_spall_pct;  // share that failed by the tensile (spall) limit
 };
 
 // Why a shield run was classified as it was (SPEC §5): which material crossed or detached, how

@@ -40,8 +40,7 @@ json to_json(const Measurements& m) {
           {"hole_diameter_mm", measured(m.hole_diameter_mm)},
           {"cloud_diameter_mm", measured(m.cloud_diameter_mm)},
           {"converted_pct", measured(m.converted_pct)},
-          {"converted_by_temperature_pct", measured(m.converted_by_temperature_pct)},
-          {"converted_by_spall_pct", measured(m.converted_by_spall_pct)}};
+          {"converted_by_temperature_pct", measured(m.converted_by_temperature_pct)}};
 }
 
 json to_json(const RunResult& result) {

@@ -21,7 +21,7 @@ struct PartImpulse {
 };
 
 struct PartRecord {
-  std::array<double, 4> converted_mass{};  // per radian, indexed by FailureMode
+  std::array<double, 3> converted_mass{};  // per radian, indexed by FailureMode
   PartImpulse impulse;
 };
 

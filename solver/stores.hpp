@@ -34,7 +34,7 @@ struct NodeStore {
 
 // How an element failed (SPEC §1: whichever criterion comes first).
 // How an element failed (SPEC §1): none for the conversion safeguards, else the criterion.
-enum class FailureMode : std::uint8_t { none = 0, cockcroft_latham = 1, temperature = 2, spall = 3 };
+enum class FailureMode : std::uint8_t { none = 0, cockcroft_latham = 1, temperature = 2 };
 
 struct ElementStore {
   std::vector<std::array<int, 4>> nodes;

@@ -82,34 +82,22 @@ json tally_json(const Tally& t, double tolerance, const char* unit) {
 
 Table results_table(const std::vector<SeriesShot>& shots, const std::vector<ShotVerdict>& verdicts) {
   Table t;
-  t.header = {"shot",   "t/D",      "V km/s",    "resid %", "exp",      "lin",   "nonlin",
-              "err pp", "hole mm",  "exp",       "err %",   "cloud mm", "exp",   "err %",
-              "conv %", "conv T %", "conv sp %", "E err",   "status",   "wall s"};
+  t.header = {"shot",  "t/D",      "V km/s", "resid %", "exp",    "lin",      "nonlin", "err pp", "hole mm", "exp",
+              "err %", "cloud mm", "exp",    "err %",   "conv %", "conv T %", "E err",  "status", "wall s"};
   for (std::size_t i = 0; i < shots.size(); ++i) {
     const SeriesShot& s = shots[i];
     const ShotVerdict& v = verdicts[i];
     const Measurements& m = s.run.result.measurements;
     const bool ok = s.run.result.status == RunStatus::ok;
-    t.rows.push_back({s.run.id,
-                      format("%.3f", s.t_over_d),
-                      format("%.2f", s.velocity_km_s),
-                      format("%.1f", v.residual.ours),
-                      format("%.1f", v.residual.ref.exp),
-                      format("%.1f", v.residual.ref.lin),
-                      format("%.1f", v.residual.ref.nonlin),
-                      format("%+.1f", v.residual.error),
-                      format("%.1f", v.hole.ours),
-                      format("%.1f", v.hole.ref.exp),
-                      format("%+.0f", v.hole.error),
-                      format("%.1f", v.cloud.ours),
-                      format("%.0f", v.cloud.ref.exp),
-                      format("%+.0f", v.cloud.error),
-                      format("%.1f", ok ? m.converted_pct : std::nullopt),
+    t.rows.push_back({s.run.id, format("%.3f", s.t_over_d), format("%.2f", s.velocity_km_s),
+                      format("%.1f", v.residual.ours), format("%.1f", v.residual.ref.exp),
+                      format("%.1f", v.residual.ref.lin), format("%.1f", v.residual.ref.nonlin),
+                      format("%+.1f", v.residual.error), format("%.1f", v.hole.ours), format("%.1f", v.hole.ref.exp),
+                      format("%+.0f", v.hole.error), format("%.1f", v.cloud.ours), format("%.0f", v.cloud.ref.exp),
+                      format("%+.0f", v.cloud.error), format("%.1f", ok ? m.converted_pct : std::nullopt),
                       format("%.1f", ok ? m.converted_by_temperature_pct : std::nullopt),
-                      format("%.1f", ok ? m.converted_by_spall_pct : std::nullopt),
                       format("%.1e", std::optional<double>(s.run.result.energy_error)),
-                      std::string(to_string(s.run.result.status)),
-                      format("%.1f", s.run.wall_s)});
+                      std::string(to_string(s.run.result.status)), format("%.1f", s.run.wall_s)});
   }
   return t;
 }
@@ -208,7 +196,6 @@ json validation_json(const SeriesSetting& setting, const std::vector<SeriesShot>
     row["converted_pct"] = value_or_null(ok ? r.measurements.converted_pct : std::nullopt);
     row["converted_by_temperature_pct"] =
         value_or_null(ok ? r.measurements.converted_by_temperature_pct : std::nullopt);
-    row["converted_by_spall_pct"] = value_or_null(ok ? r.measurements.converted_by_spall_pct : std::nullopt);
     row["energy_error"] = finite_or_null(r.energy_error);
     row["steps"] = r.steps;
     row["elements"] = r.elements;
@@ -244,8 +231,8 @@ std::string validation_markdown(const SeriesSetting& setting, const Table& resul
   }
   md << "\n\nDefinitions of the measurements: [docs/measurements.md](docs/measurements.md). resid = residual "
         "velocity, % of impact velocity; err pp = ours - exp in percentage points; hole / cloud err % = (ours - "
-        "exp) / exp; conv % = projectile mass converted to particles, conv T % / conv sp % = share of it failed by "
-        "temperature / by the tensile (spall) limit; E err = energy error; - = not measured (or the run ended in "
+        "exp) / exp; conv % = projectile mass converted to particles, conv T % = share of it failed by "
+        "temperature; E err = energy error; - = not measured (or the run ended in "
         "error).\n\n"
      << results.markdown() << "\n";
   if (!errors.empty()) {

@@ -128,9 +128,9 @@ std::vector<StabilityCase> make_cases() {
   cases.push_back(make_case("contact_penalty_4",
                             "4-1283 with contact penalty s = 4, the largest accepted: its spring alone rings at "
                             "omega dt = sqrt(s) = 2, the explicit limit, before the element's own stiffness is added",
-                            kPiekutowski, {}, with({"solver.contact_penalty=4"}), E::either, "unstable contact",
-                            kEnergyBound,
-                            "stopped naming the unstable contact (before issue 12), or ok with its energy balanced: "
+                            kPiekutowski, {}, with({"solver.contact_penalty=4"}), E::either, "unstable contact", 0.02,
+                            "stopped naming the unstable contact (before issue 12), or ok with energy error < 2% (as "
+                            "contact_penalty_2; measured 1.39% at 0.5 mm): "
                             "since the spall limit and shock heating convert the contact's shocked elements within the "
                             "first steps, the solid contact no longer rings long enough to grow; wall < 60 s"));
   cases.push_back(make_case("grazing_thin_bumper",

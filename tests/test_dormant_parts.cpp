@@ -13,7 +13,7 @@ namespace {
 RunResult whipple_run(bool dormant) {
   const Scene scene =
       load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/whipple.json",
-                 {"mesh.size_mm=1.0", "projectile.diameter_mm=4", "projectile.velocity_km_s=7", "time.end_us=30",
+                 {"mesh.size_mm=0.5", "projectile.diameter_mm=4", "projectile.velocity_km_s=7", "time.end_us=30",
                   "time.snapshots_us=[]", "output.pictures=false", "output.hdf5=false",
                   std::string("solver.dormant_parts=") + (dormant ? "true" : "false")});
   return run(scene);

@@ -1,11 +1,12 @@
 // Tier 1: the pieces of mesh-objective fracture (issue 12) at a material point and on a mesh —
-// the non-local window's weights and means (nonlocal_average.hpp), the failure criteria with the
-// spall limit (failure.hpp), and the shock heating of the temperature (material_point.hpp).
+// the non-local window's weights and means (nonlocal_average.hpp), the equation of state's tension
+// cutoff at the spall strength, and the shock heating of the temperature (material_point.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
+#include "equation_of_state.hpp"
 #include "failure.hpp"
 #include "material_point.hpp"
 #include "nonlocal_average.hpp"
@@ -101,31 +102,26 @@ TEST(NonlocalAverage, WindowCoversTheMaterialLengthOnEveryMesh) {
   }
 }
 
-// Pressure is averaged over the live neighbours only: a removed element carries none.
-TEST(NonlocalAverage, RemovedNeighboursCarryNoPressure) {
-  const Scene scene = plate_scene(0.125);
-  const Simulation sim(scene, {});
-  const State& s = sim.state();
-  const NonlocalAverage average(s, std::vector<double>(scene.parts.size(), 0.25 * mm));
-  const int e = interior_element(scene, s, 2.0 * mm, 2.2 * mm);
-  std::vector<double> pressure(s.elems.size(), -2e9);
-  std::vector<std::uint8_t> alive(s.elems.size(), 1);
-  EXPECT_NEAR(average.mean_alive(pressure, alive, e), -2e9, 1.0);
-  // Every neighbour but e removed, at zero pressure: e's own pressure is the mean.
-  for (int k = 0; k < s.elems.size(); ++k)
-    if (k != e) alive[k] = 0, pressure[k] = 0.0;
-  EXPECT_NEAR(average.mean_alive(pressure, alive, e), -2e9, 1.0);
-}
-
-TEST(FailureCriterion, DamageThenSpallThenTemperature) {
-  const FailureLimits limits{804.0, 1.2e9};
-  EXPECT_FALSE(failure_criterion({0.5, -1.1e9, 700.0}, limits));
-  EXPECT_EQ(failure_criterion({0.5, -1.2e9, 700.0}, limits), FailureMode::spall);
-  EXPECT_EQ(failure_criterion({1.0, -1.3e9, 900.0}, limits), FailureMode::cockcroft_latham);
-  EXPECT_EQ(failure_criterion({0.5, -1.3e9, 900.0}, limits), FailureMode::spall);
-  EXPECT_EQ(failure_criterion({0.5, 5e9, 804.0}, limits), FailureMode::temperature);
-  // No tensile limit given: any tension is carried.
-  EXPECT_FALSE(failure_criterion({0.5, -10e9, 700.0}, {804.0, 0.0}));
+// The tension cutoff: a Mie–Grüneisen point stretched past its spall strength carries exactly
+// -spall_strength, and the energy update stays the trapezoidal p dV work with that pressure.
+TEST(SpallStrength, TensionIsCutOffAtTheSpallStrength) {
+  const Scene scene = plate_scene(0.5);
+  const PartModel model = part_models(scene).front();
+  ASSERT_NEAR(model.eos.tension_limit, 1.2e9, 1.0);  // AA6061-T6 (configs/materials)
+  const double v0 = 1e-9;
+  for (const double mu : {-0.001, -0.01, -0.05}) {
+    const double dv = v0 / (1.0 + mu) - v0, e_star = 0.0;
+    const PressureUpdate u = update_pressure(model.eos, mu, e_star, dv, v0);
+    const double uncapped = eos_pressure(model.eos, mu, u.energy / v0);
+    if (uncapped > -1.2e9) {
+      EXPECT_NEAR(u.pressure, uncapped, 1e-6 * 1.2e9) << "mu = " << mu;
+    } else {
+      EXPECT_DOUBLE_EQ(u.pressure, -1.2e9) << "mu = " << mu;
+    }
+    EXPECT_DOUBLE_EQ(u.energy, e_star - 0.5 * u.pressure * dv) << "mu = " << mu;
+  }
+  // -0.001 is elastic tension (rho0 c0^2 mu = -74 MPa); -0.05 would be -3.7 GPa uncapped.
+  EXPECT_DOUBLE_EQ(update_pressure(model.eos, -0.05, 0.0, v0 / 0.95 - v0, v0).pressure, -1.2e9);
 }
 
 // Isentropic compression (no viscosity, no plastic work) of a Mie–Grüneisen point with a = 0:
@@ -162,4 +158,23 @@ TEST(ShockHeating, ViscousWorkBecomesHeat) {
   // Expansion is never heated by the viscosity (q acts in compression only).
   EXPECT_NEAR(shock_heated_temperature(model, 293.0, v0 / (v0 - dv) - 1.0, q, -dv, rho, v0),
               shock_heated_temperature(model, 293.0, v0 / (v0 - dv) - 1.0, 0.0, -dv, rho, v0), 1e-12);
+}
+
+// The critical temperature follows the melt line: Tc at rest, 3.5 Tc at the 6.7 km/s Hugoniot
+// compression (eta = 1.5 at 90 GPa; the shock's 3150-3250 K is just past it, so only the
+// strongest shocks melt in the shock, weaker ones on release), rising monotonically with
+// compression; without a Grüneisen EOS it stays Tc.
+TEST(CriticalTemperature, FollowsTheMeltLineWithCompression) {
+  const double tc = 804.0, gamma0 = 1.97, a = 0.48;
+  EXPECT_DOUBLE_EQ(critical_temperature_at(tc, 1.0, gamma0, a), tc);
+  const double at_hugoniot = critical_temperature_at(tc, 1.5, gamma0, a);
+  EXPECT_NEAR(at_hugoniot / tc, std::exp(2.0 * a / 3.0) * std::pow(1.5, 2.0 * (gamma0 - a - 1.0 / 3.0)), 1e-12);
+  EXPECT_NEAR(at_hugoniot / tc, 3.52, 0.01);
+  double previous = 0;
+  for (double eta = 0.9; eta <= 2.0; eta += 0.05) {
+    const double t = critical_temperature_at(tc, eta, gamma0, a);
+    EXPECT_GT(t, previous) << "eta = " << eta;
+    previous = t;
+  }
+  EXPECT_DOUBLE_EQ(critical_temperature_at(tc, 1.5, 0.0, a), tc);
 }
