@@ -90,7 +90,7 @@ target_link_libraries(hvi PRIVATE hvi_solver hvi_campaign hvi_db hvi_study hvi_s
 #   validation   against experiment (the Piekutowski reference rows, whose targets are not met
 #                yet: the README's test command leaves them out; ctest -L validation runs them);
 #   slow         the extreme stability cases, each bounded in wall time (also labelled stability).
-set(HVI_UNIT_TESTS test_material_point test_ble_equations test_bisection test_mesher test_config
+set(HVI_UNIT_TESTS test_sph test_material_point test_ble_equations test_bisection test_mesher test_config
                    test_penalty_contact test_section_svg test_measurements test_outcome
                    test_failure_regularisation)
 set(HVI_SLOW_TESTS test_stability)

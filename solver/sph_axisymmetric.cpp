@@ -1,0 +1,321 @@
+#include "sph_axisymmetric.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "material_point.hpp"
+#include "sound_speed.hpp"
+#include "sph_kernel.hpp"
+
+namespace hvi {
+
+namespace {
+
+double smoothing_length(const SphParams& params, double mass, double density, double r) {
+  return params.smoothing_factor * std::sqrt(mass / (density * r));
+}
+
+// The mirror points: the particles first (sign +1), then a ghost at -r (sign -1) of every particle
+// closer to the axis than the largest support, so every pair with the axis' far side is found.
+void build_points(const SphParticleStore& P, SphWorkspace& w, const double* r, const double* z) {
+  const int n = P.size();
+  double h_max = 0;
+  for (int i = 0; i < n; ++i) h_max = std::max(h_max, P.h[i]);
+  w.particle.resize(n);
+  w.r.resize(n);
+  w.z.resize(n);
+  w.h.resize(n);
+  for (int i = 0; i < n; ++i) {
+    w.particle[i] = i;
+    w.r[i] = r[i];
+    w.z[i] = z[i];
+    w.h[i] = P.h[i];
+  }
+  for (int i = 0; i < n; ++i) {
+    if (r[i] >= kSphSupport * h_max) continue;
+    w.particle.push_back(i);
+    w.r.push_back(-r[i]);
+    w.z.push_back(z[i]);
+    w.h.push_back(P.h[i]);
+  }
+}
+
+// Velocities of the points (a ghost's v_r reversed).
+void point_velocities(SphWorkspace& w, int n, const double* vr, const double* vz) {
+  const int np = static_cast<int>(w.particle.size());
+  w.vr.resize(np);
+  w.vz.resize(np);
+  for (int p = 0; p < np; ++p) {
+    const int i = w.particle[p];
+    w.vr[p] = p < n ? vr[i] : -vr[i];
+    w.vz[p] = vz[i];
+  }
+}
+
+// Artificial stress of one particle (Gray, Monaghan & Swift 2001, eqs. 4.8–4.11 in 2D): the
+// in-plane stress is rotated to its principal axes, each tensile principal stress s' gives
+// R' = -epsilon s' / rho^2 (compressive ones none), and R is rotated back.
+void artificial_stress(double eps, double s_rr, double s_zz, double s_rz, double rho, double& R_rr, double& R_zz,
+                       double& R_rz) {
+  const double theta = 0.5 * std::atan2(2.0 * s_rz, s_rr - s_zz);
+  const double c = std::cos(theta), s = std::sin(theta);
+  const double p1 = c * c * s_rr + 2.0 * c * s * s_rz + s * s * s_zz;
+  const double p2 = s * s * s_rr - 2.0 * c * s * s_rz + c * c * s_zz;
+  const double r1 = p1 > 0.0 ? -eps * p1 / (rho * rho) : 0.0, r2 = p2 > 0.0 ? -eps * p2 / (rho * rho) : 0.0;
+  R_rr = c * c * r1 + s * s * r2;
+  R_zz = s * s * r1 + c * c * r2;
+  R_rz = c * s * (r1 - r2);
+}
+
+// Symmetrised kernel gradient, grad_a W_ab = (1/2)(W'(d, h_a) + W'(d, h_b)) x_ab / d.
+double symmetric_slope_over_distance(double d, double ha, double hb) {
+  return 0.5 * (sph_kernel_slope_rz(d, ha) + sph_kernel_slope_rz(d, hb)) / d;
+}
+
+}  // namespace
+
+double initialise_sph(SphParticleStore& P, const std::vector<PartModel>& models, const SphParams& params,
+                      SphWorkspace& work) {
+  const int n = P.size();
+  double dt = std::numeric_limits<double>::max();
+  for (int i = 0; i < n; ++i) {
+    const PartModel& m = models[P.part[i]];
+    P.h[i] = smoothing_length(params, P.mass[i], P.density[i], P.r[i]);
+    const double mu = P.density[i] / m.density0 - 1.0, v0 = P.mass[i] / m.density0;
+    P.pressure[i] = eos_pressure(m.eos, mu, P.energy[i] / v0);
+    const double k = eos_bulk_stiffness(m.eos, mu, P.energy[i] / v0, P.pressure[i]);
+    P.sound_speed[i] = sound_speed(m, k, P.density[i]);
+    const double speed = std::hypot(P.vr[i], P.vz[i]);
+    dt = std::min(
+        dt, params.courant * P.h[i] / (P.sound_speed[i] + speed + 1.2 * params.viscosity_linear * P.sound_speed[i]));
+  }
+  work.max_mu.assign(n, 0.0);
+  return dt;
+}
+
+SphStep advance_sph(SphParticleStore& P, const std::vector<PartModel>& models, const SphParams& params, SphWorkspace& w,
+                    double dt) {
+  const int n = P.size();
+  SphStep out;
+  for (int i = 0; i < n; ++i) P.h[i] = smoothing_length(params, P.mass[i], P.density[i], P.r[i]);
+
+  // --- Forces at x^n from sigma^n (pair loop), with the viscosity of v^{n-1/2}. -----------------
+  build_points(P, w, P.r.data(), P.z.data());
+  point_velocities(w, n, P.vr.data(), P.vz.data());
+  const int np = static_cast<int>(w.particle.size());
+  find_sph_pairs(np, w.r.data(), w.z.data(), w.h.data(), w.cells, w.pairs);
+  const int npairs = w.pairs.size();
+
+  for (auto* v : {&w.stress_rr, &w.stress_zz, &w.stress_rz, &w.art_rr, &w.art_zz, &w.art_rz}) v->resize(np);
+  for (int p = 0; p < np; ++p) {
+    const int i = w.particle[p];
+    const double sign = p < n ? 1.0 : -1.0;  // s_rz and R_rz are odd in r
+    const double rho = P.density[i], r = P.r[i];
+    const double s_rr = P.s_rr[i] - P.pressure[i], s_zz = P.s_zz[i] - P.pressure[i], s_rz = sign * P.s_rz[i];
+    const double inv = 1.0 / (rho * rho * r);
+    w.stress_rr[p] = s_rr * inv;
+    w.stress_zz[p] = s_zz * inv;
+    w.stress_rz[p] = s_rz * inv;
+    double R_rr = 0, R_zz = 0, R_rz = 0;
+    if (params.artificial_stress > 0.0)
+      artificial_stress(params.artificial_stress, s_rr, s_zz, s_rz, rho, R_rr, R_zz, R_rz);
+    w.art_rr[p] = R_rr / r;
+    w.art_zz[p] = R_zz / r;
+    w.art_rz[p] = R_rz / r;
+  }
+  for (auto* v : {&w.ar, &w.az, &w.heating, &w.axis_acceleration, &w.max_mu}) v->assign(n, 0.0);
+  w.pair_extra_r.assign(npairs, 0.0);
+  w.pair_extra_z.assign(npairs, 0.0);
+  const double alpha = params.viscosity_linear, beta = params.viscosity_quadratic;
+  for (int k = 0; k < npairs; ++k) {
+    const int a = w.pairs.i[k], b = w.pairs.j[k];  // a < b: if a is a ghost, so is b
+    if (a >= n) continue;
+    const int i = w.particle[a], j = w.particle[b];
+    const bool b_real = b < n;
+    const double dr = w.r[a] - w.r[b], dz = w.z[a] - w.z[b];
+    const double d = std::hypot(dr, dz);
+    if (!(d > 0.0)) {
+      out.error = "two SPH particles at the same place";
+      return out;
+    }
+    const double ha = P.h[i], hb = P.h[j], h_mean = 0.5 * (ha + hb);
+    const double g = symmetric_slope_over_distance(d, ha, hb);
+    const double gr = g * dr, gz = g * dz;  // grad_a W_ab
+    // Stress: [sigma_a/(rho_a^2 r_a) + sigma_b/(rho_b^2 r_b)] . grad W
+    const double f_r = (w.stress_rr[a] + w.stress_rr[b]) * gr + (w.stress_rz[a] + w.stress_rz[b]) * gz;
+    const double f_z = (w.stress_rz[a] + w.stress_rz[b]) * gr + (w.stress_zz[a] + w.stress_zz[b]) * gz;
+    // Artificial stress, weighted by (W(d)/W(dp))^n with dp the mean spacing h / smoothing_factor.
+    double x_r = 0, x_z = 0;
+    if (params.artificial_stress > 0.0) {
+      const double ratio = sph_kernel_rz(d, h_mean) / sph_kernel_rz(h_mean / params.smoothing_factor, h_mean);
+      const double fn = std::pow(ratio, params.artificial_stress_exponent);
+      x_r = fn * ((w.art_rr[a] + w.art_rr[b]) * gr + (w.art_rz[a] + w.art_rz[b]) * gz);
+      x_z = fn * ((w.art_rz[a] + w.art_rz[b]) * gr + (w.art_zz[a] + w.art_zz[b]) * gz);
+    }
+    // Monaghan viscosity, approaching pairs only: mu = h v.x / (d^2 + 0.01 h^2),
+    // Pi = (-alpha c mu + beta mu^2) / (rho_ab r_ab), the area density of the pair.
+    const double v_dot_x = (w.vr[a] - w.vr[b]) * dr + (w.vz[a] - w.vz[b]) * dz;
+    if (v_dot_x < 0.0) {
+      const double mu = h_mean * v_dot_x / (d * d + 0.01 * h_mean * h_mean);
+      const double c = 0.5 * (P.sound_speed[i] + P.sound_speed[j]), rho = 0.5 * (P.density[i] + P.density[j]);
+      const double r_mean = 0.5 * (P.r[i] + P.r[j]);
+      const double Pi = (-alpha * c * mu + beta * mu * mu) / (rho * r_mean);
+      x_r -= Pi * gr;
+      x_z -= Pi * gz;
+      w.max_mu[i] = std::max(w.max_mu[i], -mu);
+      if (b_real) w.max_mu[j] = std::max(w.max_mu[j], -mu);
+    }
+    w.pair_extra_r[k] = x_r;
+    w.pair_extra_z[k] = x_z;
+    w.ar[i] += P.mass[j] * (f_r + x_r);
+    w.az[i] += P.mass[j] * (f_z + x_z);
+    if (b_real) {
+      w.ar[j] -= P.mass[i] * (f_r + x_r);
+      w.az[j] -= P.mass[i] * (f_z + x_z);
+    } else if (params.axis_correction) {
+      // The axis correction (docs/solver.md): a ghost carries |r| sigma, even in r, where the
+      // continuation of r sigma_rr across the axis is odd; for a uniform stress the pair sum then
+      // estimates dr/dr short by the ghosts' share sum_g A_g 2 |r_g| dW/dr (A = m / (rho r) the
+      // ring's section), and the hoop term no longer balances it (measured: the rings at the axis
+      // of a squeezed cylinder pushed 0.7% off their path; tests/test_sph.cpp).
+      const double area = P.mass[j] / (P.density[j] * P.r[j]);
+      w.axis_acceleration[i] += area * 2.0 * P.r[j] * gr;
+    }
+  }
+  // Hoop term -sigma_tt / (rho r), and the axis correction -sigma_rr deficit / (rho r) that gives
+  // the missing share back; its work heats the particle below, like the viscosity's, so the
+  // energy stays balanced without touching the continuity equation.
+  for (int i = 0; i < n; ++i) {
+    const double rho_r = P.density[i] * P.r[i];
+    const double s_tt = P.s_tt[i] - P.pressure[i], s_rr = P.s_rr[i] - P.pressure[i];
+    w.axis_acceleration[i] *= -s_rr / rho_r;
+    w.ar[i] += -s_tt / rho_r + w.axis_acceleration[i];
+  }
+
+  // --- v^{n-1/2} -> v^{n+1/2}. ---------------------------------------------------------------------
+  w.vr_old.assign(P.vr.begin(), P.vr.end());
+  w.vz_old.assign(P.vz.begin(), P.vz.end());
+  for (int i = 0; i < n; ++i) {
+    P.vr[i] += dt * w.ar[i];
+    P.vz[i] += dt * w.az[i];
+  }
+  // The viscous and artificial-stress pair forces heat the pair by minus their work on the mean
+  // velocities, half to each (a ghost's half is its mirror pair's).
+  for (int k = 0; k < npairs; ++k) {
+    const int a = w.pairs.i[k], b = w.pairs.j[k];
+    if (a >= n) continue;
+    const int i = w.particle[a], j = w.particle[b];
+    const double sign_b = b < n ? 1.0 : -1.0;
+    const double du_r = 0.5 * (w.vr_old[i] + P.vr[i]) - sign_b * 0.5 * (w.vr_old[j] + P.vr[j]);
+    const double du_z = 0.5 * (w.vz_old[i] + P.vz[i]) - 0.5 * (w.vz_old[j] + P.vz[j]);
+    const double heat = -P.mass[i] * P.mass[j] * (w.pair_extra_r[k] * du_r + w.pair_extra_z[k] * du_z) * dt;
+    w.heating[i] += 0.5 * heat;
+    if (b < n) w.heating[j] += 0.5 * heat;
+  }
+  for (int i = 0; i < n; ++i) w.heating[i] -= P.mass[i] * w.axis_acceleration[i] * 0.5 * (w.vr_old[i] + P.vr[i]) * dt;
+
+  // --- Rates on the half-step geometry x^{n+1/2} = x^n + dt/2 v^{n+1/2}. --------------------------
+  for (int p = 0; p < np; ++p) {
+    const int i = w.particle[p];
+    const double r_half = P.r[i] + 0.5 * dt * P.vr[i];
+    w.r[p] = p < n ? r_half : -r_half;
+    w.z[p] = P.z[i] + 0.5 * dt * P.vz[i];
+  }
+  point_velocities(w, n, P.vr.data(), P.vz.data());
+  for (auto* v : {&w.l_rr, &w.l_rz, &w.l_zr, &w.l_zz}) v->assign(n, 0.0);
+  for (int k = 0; k < npairs; ++k) {
+    const int a = w.pairs.i[k], b = w.pairs.j[k];
+    if (a >= n) continue;
+    const int i = w.particle[a], j = w.particle[b];
+    const double dr = w.r[a] - w.r[b], dz = w.z[a] - w.z[b];
+    const double d = std::hypot(dr, dz);
+    const double g = symmetric_slope_over_distance(d, P.h[i], P.h[j]);
+    const double gr = g * dr, gz = g * dz;
+    const double ur = w.vr[a] - w.vr[b], uz = w.vz[a] - w.vz[b];
+    // L_a = -(1/eta_a) sum m_b (v_a - v_b) (x) grad_a W; for b the same with both signs reversed.
+    const double ca = -P.mass[j] / (P.density[i] * std::abs(w.r[a]));
+    w.l_rr[i] += ca * ur * gr;
+    w.l_rz[i] += ca * ur * gz;
+    w.l_zr[i] += ca * uz * gr;
+    w.l_zz[i] += ca * uz * gz;
+    if (b < n) {
+      const double cb = -P.mass[i] / (P.density[j] * std::abs(w.r[b]));
+      w.l_rr[j] += cb * ur * gr;
+      w.l_rz[j] += cb * ur * gz;
+      w.l_zr[j] += cb * uz * gr;
+      w.l_zz[j] += cb * uz * gz;
+    }
+  }
+
+  // --- The material update of every particle to n+1, and its stable step. ------------------------
+  double dt_next = std::numeric_limits<double>::max();
+  for (int i = 0; i < n; ++i) {
+    const PartModel& model = models[P.part[i]];
+    const double r_half = P.r[i] + 0.5 * dt * P.vr[i];
+    RateOfDeformation d;
+    d.d_tt = P.vr[i] / r_half;
+    d.d_rr = w.l_rr[i];
+    d.d_zz = w.l_zz[i];
+    d.d_rz = 0.5 * (w.l_rz[i] + w.l_zr[i]);
+    d.spin = 0.5 * (w.l_zr[i] - w.l_rz[i]);  // (dv_z/dr - dv_r/dz) / 2, as strength.hpp takes it
+    d.trace = d.d_rr + d.d_zz + d.d_tt;
+    // Continuity, time-centred: rho^{n+1} = rho^n (1 - tr D dt/2) / (1 + tr D dt/2).
+    const double rho_old = P.density[i];
+    const double rho = rho_old * (1.0 - 0.5 * d.trace * dt) / (1.0 + 0.5 * d.trace * dt);
+    const double v_old = P.mass[i] / rho_old, v_new = P.mass[i] / rho, v0 = P.mass[i] / model.density0;
+    const double dv = v_new - v_old, mu = rho / model.density0 - 1.0;
+    if (!(rho > 0.0) || mu > model.eos.max_compression()) {
+      out.error = "SPH particle " + std::to_string(i) + " compressed beyond the equation of state's range";
+      return out;
+    }
+    // The pair heating enters as the viscous pressure q = heat / (-dV) of a compressing particle,
+    // so the material update books it as the shock's entropy (temperature) exactly as the
+    // elements' bulk viscosity; otherwise (expanding) it is added to the energy directly.
+    double energy = P.energy[i], q = 0.0;
+    if (dv < 0.0 && w.heating[i] > 0.0) q = w.heating[i] / -dv;
+    else energy += w.heating[i];
+    DeviatoricState st{P.s_rr[i], P.s_zz[i], P.s_tt[i], P.s_rz[i], P.plastic_strain[i], P.temperature[i]};
+    const MaterialPointUpdate mp =
+        update_material_point(model, st, d, dt, rho, mu, energy, P.pressure[i], q, dv, 0.5 * (v_old + v_new), v0);
+    if (!std::isfinite(mp.eos.pressure) || !std::isfinite(st.s_rr) || !std::isfinite(st.s_rz)) {
+      out.error = "non-finite stress in SPH particle " + std::to_string(i);
+      return out;
+    }
+    P.s_rr[i] = st.s_rr;
+    P.s_zz[i] = st.s_zz;
+    P.s_tt[i] = st.s_tt;
+    P.s_rz[i] = st.s_rz;
+    P.plastic_strain[i] = st.plastic_strain;
+    P.temperature[i] = st.temperature;
+    P.pressure[i] = mp.eos.pressure;
+    // The totals pair the kinetic energy of v^{n+1/2} with the mean of the internal energies at n
+    // and n+1, as the elements' ledger does (state.hpp EnergyTally::internal).
+    out.totals.mass += P.mass[i];
+    out.totals.momentum_z += P.mass[i] * P.vz[i];
+    out.totals.kinetic += 0.5 * P.mass[i] * (P.vr[i] * P.vr[i] + P.vz[i] * P.vz[i]);
+    out.totals.internal += 0.5 * (P.energy[i] + mp.eos.energy);
+    P.energy[i] = mp.eos.energy;
+    P.density[i] = rho;
+    P.r[i] += dt * P.vr[i];
+    P.z[i] += dt * P.vz[i];
+    if (!(P.r[i] > 0.0)) {
+      out.error = "SPH particle " + std::to_string(i) + " crossed the axis";
+      return out;
+    }
+    const double k = eos_bulk_stiffness(model.eos, mu, mp.eos.energy / v0, mp.eos.pressure);
+    const double c = sound_speed(model, k, rho);
+    if (!(c > 0.0 && std::isfinite(c))) {
+      out.error = "SPH particle " + std::to_string(i) + " has no real sound speed";
+      return out;
+    }
+    P.sound_speed[i] = c;
+    const double h = smoothing_length(params, P.mass[i], rho, P.r[i]);
+    const double speed = std::hypot(P.vr[i], P.vz[i]);
+    dt_next = std::min(dt_next, params.courant * h / (c + speed + 1.2 * (alpha * c + beta * w.max_mu[i])));
+  }
+  out.dt_next = dt_next;
+  return out;
+}
+
+}  // namespace hvi

@@ -1,0 +1,84 @@
+#pragma once
+// Axisymmetric SPH for a solid with strength (issue 13, first slice: the SPH core on its own, not
+// yet fed by the element-to-particle conversion). Each particle is a ring about the axis; the
+// formulation is the area-weighted one of Brookshaw (Proc. ASA 6, 1985) and Petschek & Libersky
+// (J. Comput. Phys. 109, 76, 1993), in the Lagrangian-derived form of García-Senz, Relaño, Cabezón
+// & Bravo (MNRAS 392, 346, 2009): 2D SPH in the r–z plane with the area density eta = rho r
+// (mass per radian m = Int rho r dA, so m / eta is the ring's cross-section area) and the
+// in-plane "area stress" r sigma. Multiplying the cylindrical momentum equation by r,
+//   eta dv_r/dt = d(r s_rr)/dr + d(r s_rz)/dz - s_tt,   eta dv_z/dt = d(r s_rz)/dr + d(r s_zz)/dz
+// (s = sigma = -p I + deviator, tension positive), whose divergence is discretised in the
+// symmetric form, so that the pair forces are equal and opposite (axial momentum to round-off):
+//   dv_i/dt = sum_j m_j [sigma_i / (rho_i^2 r_i) + sigma_j / (rho_j^2 r_j) + Pi_ij + R_ij] . grad W_ij
+//             - e_r sigma_tt,i / (rho_i r_i)                                   (hoop term)
+// Pi_ij: Monaghan's viscosity (Monaghan & Gingold 1983; Monaghan, Rep. Prog. Phys. 68, 1703, 2005,
+// eq. 4.2) with the area density eta_ij = rho_ij r_ij; R_ij: the artificial stress against the
+// tensile instability (Monaghan, J. Comput. Phys. 159, 290, 2000; Gray, Monaghan & Swift, CMAME
+// 190, 6641, 2001). The velocity gradient conjugate to that force,
+//   L_i = -(1 / eta_i) sum_j m_j (v_i - v_j) (x) grad W_ij,  D_tt = v_r / r,
+// gives the density by continuity, d rho/dt = -rho tr D, and feeds the elements' pointwise
+// material update (material_point.hpp: Jaumann rate, radial return, Mie–Grüneisen energy
+// closure) unchanged. The axis r = 0 is a mirror: each particle within reach of it has a ghost at
+// -r with v_r, s_rz reversed (as Spheral's RZ problems reflect at the axis; LLNL/spheral,
+// src/SPH/SolidSPHRZ.cc, read for the structure of the RZ derivatives, not copied). docs/solver.md
+// "SPH particles" gives the equations in full, the axis correction and the measured figures.
+#include <string>
+#include <vector>
+
+#include "part_model.hpp"
+#include "sph_neighbours.hpp"
+#include "sph_particles.hpp"
+
+namespace hvi {
+
+struct SphParams {
+  double viscosity_linear = 1.0;  // Monaghan's alpha
+  double viscosity_quadratic = 2.0;  // Monaghan's beta
+  double artificial_stress = 0.3;  // epsilon (Gray, Monaghan & Swift 2001, section 5)
+  double artificial_stress_exponent = 4.0;  // n in f_ij = (W(r_ij) / W(dp))^n
+  // h = smoothing_factor * sqrt(m / (rho r)): h over the particle spacing (m / (rho r) is the
+  // ring's cross-section area), i.e. h proportional to (m/rho)^(1/d) with d = 2 in the r–z plane.
+  double smoothing_factor = 1.3;
+  double courant = 0.3;  // C in dt = C h / (c + |v| + 1.2 (alpha c + beta mu_max)) (Monaghan 1989)
+  // The axis correction (sph_axisymmetric.cpp, docs/solver.md); off only to measure what it does.
+  bool axis_correction = true;
+};
+
+// Buffers of one step, kept between steps so the loops do not allocate once the sizes settle.
+struct SphWorkspace {
+  // Points: the particles, then the ghosts of those within reach of the axis.
+  std::vector<int> particle;  // the particle a point is (or mirrors)
+  std::vector<double> r, z, h, vr, vz;
+  SphCellList cells;
+  SphPairs pairs;
+  std::vector<double> stress_rr, stress_zz, stress_rz;  // sigma / (rho^2 r), per point
+  std::vector<double> art_rr, art_zz, art_rz;  // R / r, per point
+  std::vector<double> pair_extra_r, pair_extra_z;  // (Pi + R) . grad W per pair: their work heats
+  std::vector<double> ar, az, vr_old, vz_old, heating, max_mu;  // per particle
+  std::vector<double> axis_acceleration;  // the axis correction's radial acceleration, per particle
+  std::vector<double> l_rr, l_rz, l_zr, l_zz;  // velocity gradient dv_a/dx_b, per particle
+};
+
+// Conserved figures per radian (x 2 pi for the whole body) over the step: momentum and kinetic
+// energy of v^{n+1/2}, the mean of the internal energies at n and n+1.
+struct SphTotals {
+  double mass = 0, momentum_z = 0, kinetic = 0, internal = 0;
+};
+
+struct SphStep {
+  double dt_next = 0;  // the stable step for the state after this one
+  SphTotals totals;
+  std::string error;  // non-empty: the state is no longer valid (non-finite, off the axis, ...)
+};
+
+// Smoothing lengths, pressure and sound speed from the particles' density and energy; the first
+// stable step. The density, energy, mass and stress must be set.
+double initialise_sph(SphParticleStore& particles, const std::vector<PartModel>& models, const SphParams& params,
+                      SphWorkspace& work);
+
+// One leapfrog step of length dt: forces at x^n from sigma^n, v^{n-1/2} -> v^{n+1/2},
+// rates on the half-step geometry, material update to n+1, x^{n+1} = x^n + dt v^{n+1/2}.
+SphStep advance_sph(SphParticleStore& particles, const std::vector<PartModel>& models, const SphParams& params,
+                    SphWorkspace& work, double dt);
+
+}  // namespace hvi

@@ -1,0 +1,32 @@
+#pragma once
+// SPH particles (issue 13): rings about the axis, like the discrete particles of stores.hpp, that
+// keep the stress, internal energy and material model of the element they came from and interact
+// as a continuum (sph_axisymmetric.hpp). Structure-of-arrays with the ParticleStore's conventions
+// (mass and energy per radian, SI), so a later slice can merge the two stores.
+#include <vector>
+
+namespace hvi {
+
+struct SphParticleStore {
+  std::vector<double> r, z;  // position x^n
+  std::vector<double> vr, vz;  // velocity v^{n-1/2}, then v^{n+1/2} after the step
+  std::vector<double> mass;  // per radian (the ring's mass / 2 pi), constant
+  std::vector<double> density;  // true density rho (kg/m^3), by the continuity equation
+  std::vector<double> h;  // smoothing length, from the area m / (rho r) (sph_axisymmetric.hpp)
+  std::vector<double> pressure;
+  std::vector<double> s_rr, s_zz, s_tt, s_rz;  // deviatoric stress
+  std::vector<double> plastic_strain, temperature;
+  std::vector<double> energy;  // internal energy per radian (J/rad)
+  std::vector<double> sound_speed;  // from the EOS tangent, for the viscosity and the time step
+  std::vector<int> part;  // origin part: indexes the PartModel list
+
+  int size() const { return static_cast<int>(r.size()); }
+  void resize(int n) {
+    for (auto* v : {&r, &z, &vr, &vz, &mass, &density, &h, &pressure, &s_rr, &s_zz, &s_tt, &s_rz, &plastic_strain,
+                    &temperature, &energy, &sound_speed})
+      v->assign(n, 0.0);
+    part.assign(n, 0);
+  }
+};
+
+}  // namespace hvi

@@ -1,0 +1,326 @@
+// SPH core (issue 13, first slice), verified on its own: the kernel, the neighbour search, and the
+// axisymmetric solid formulation against a Hugoniot, the conservation laws, the hoop terms' ring
+// mode and the axis (docs/solver.md "SPH particles" records the figures).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <numbers>
+#include <random>
+#include <set>
+#include <utility>
+
+#include "part_model.hpp"
+#include "sph_axisymmetric.hpp"
+#include "sph_kernel.hpp"
+#include "sph_neighbours.hpp"
+#include "test_support.hpp"
+
+using namespace hvi;
+
+namespace {
+
+// The part model of AA6061-T6 (configs/materials/aa6061-t6.json) through the scene's part code.
+PartModel aa6061_model(EosKind eos, StrengthKind strength) {
+  Scene scene = test::blocks_scene("sph", 1.0);
+  scene.parts = {test::block("p", 0, 1, 0, 1, 1, 1, eos, strength)};
+  return part_models(scene)[0];
+}
+
+// A block of rings on a square lattice of spacing dx: each particle is a cell of the block, with
+// its exact mass per radian rho0 Int r dA = rho0 r_c dx^2.
+void add_block(SphParticleStore& P, const PartModel& model, int part, double r0, double r1, double z0, double z1,
+               double dx, double vr, double vz) {
+  const int nr = static_cast<int>(std::lround((r1 - r0) / dx)), nz = static_cast<int>(std::lround((z1 - z0) / dx));
+  for (int kz = 0; kz < nz; ++kz)
+    for (int kr = 0; kr < nr; ++kr) {
+      const double r = r0 + (kr + 0.5) * dx, z = z0 + (kz + 0.5) * dx;
+      P.r.push_back(r);
+      P.z.push_back(z);
+      P.vr.push_back(vr);
+      P.vz.push_back(vz);
+      P.mass.push_back(model.density0 * r * dx * dx);
+      P.density.push_back(model.density0);
+      P.part.push_back(part);
+      P.temperature.push_back(model.strength.t_ref);
+      for (auto* v :
+           {&P.h, &P.pressure, &P.s_rr, &P.s_zz, &P.s_tt, &P.s_rz, &P.plastic_strain, &P.energy, &P.sound_speed})
+        v->push_back(0.0);
+    }
+}
+
+struct SphRun {
+  int steps = 0;
+  double t = 0;
+  SphTotals first, last;
+  std::string error;
+};
+
+// Steps to t_end; `each` sees the state after every step.
+SphRun run_sph(SphParticleStore& P, const std::vector<PartModel>& models, const SphParams& params, double t_end,
+               const std::function<void(double, const SphStep&)>& each = {}) {
+  SphWorkspace work;
+  SphRun run;
+  double dt = initialise_sph(P, models, params, work);
+  while (run.t < t_end) {
+    const SphStep step = advance_sph(P, models, params, work, dt);
+    if (!step.error.empty()) {
+      run.error = step.error;
+      return run;
+    }
+    run.t += dt;
+    if (run.steps == 0) run.first = step.totals;
+    run.last = step.totals;
+    ++run.steps;
+    if (each) each(run.t, step);
+    dt = std::min(step.dt_next, 1.05 * dt);  // the step may grow by 5% a cycle
+  }
+  return run;
+}
+
+}  // namespace
+
+// The kernel integrates to one in 1, 2 and 3 dimensions (radial quadrature of the shared shape) and
+// its slope is the derivative of its value (central differences): the pointwise code the
+// axisymmetric form and a later 3D form share.
+TEST(SphKernel, NormalisedAndSlopeIsTheDerivative) {
+  const double h = 0.7;
+  const int steps = 20000;
+  double one_d = 0, two_d = 0, three_d = 0;
+  for (int k = 0; k < steps; ++k) {
+    const double x = (k + 0.5) * kSphSupport * h / steps, dx = kSphSupport * h / steps;
+    one_d += 2.0 * sph_kernel<1>(x, h) * dx;
+    two_d += 2.0 * std::numbers::pi * x * sph_kernel<2>(x, h) * dx;
+    three_d += 4.0 * std::numbers::pi * x * x * sph_kernel<3>(x, h) * dx;
+  }
+  EXPECT_NEAR(one_d, 1.0, 1e-7);
+  EXPECT_NEAR(two_d, 1.0, 1e-7);
+  EXPECT_NEAR(three_d, 1.0, 1e-7);
+  for (double q : {0.1, 0.5, 0.99, 1.01, 1.5, 1.9}) {
+    const double eps = 1e-6 * h, x = q * h;
+    const double numeric = (sph_kernel_rz(x + eps, h) - sph_kernel_rz(x - eps, h)) / (2 * eps);
+    EXPECT_NEAR(sph_kernel_slope_rz(x, h), numeric, 1e-6 * std::abs(numeric)) << "q = " << q;
+  }
+  EXPECT_EQ(sph_kernel_rz(2.0 * h, h), 0.0);
+  EXPECT_EQ(sph_kernel_slope_rz(2.0 * h, h), 0.0);
+}
+
+// The cell list finds exactly the brute-force pairs of random points with smoothing lengths
+// varying by a factor of four (the support is 2 max(h_i, h_j), so the cell must be 2 h_max wide).
+TEST(SphNeighbours, CellListMatchesBruteForce) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> pos(-1.0, 3.0), hh(0.02, 0.08);
+  const int n = 3000;
+  std::vector<double> r(n), z(n), h(n);
+  for (int k = 0; k < n; ++k) {
+    r[k] = pos(rng);
+    z[k] = 0.5 * pos(rng);
+    h[k] = hh(rng);
+  }
+  SphCellList cells;
+  SphPairs fast, slow;
+  find_sph_pairs(n, r.data(), z.data(), h.data(), cells, fast);
+  find_sph_pairs_brute_force(n, r.data(), z.data(), h.data(), slow);
+  std::set<std::pair<int, int>> a, b;
+  for (int k = 0; k < fast.size(); ++k) {
+    ASSERT_LT(fast.i[k], fast.j[k]);
+    a.insert({fast.i[k], fast.j[k]});
+  }
+  for (int k = 0; k < slow.size(); ++k) b.insert({slow.i[k], slow.j[k]});
+  std::printf("pairs: cell list %d, brute force %d\n", fast.size(), slow.size());
+  EXPECT_GT(slow.size(), 5 * n);  // the test means something: many pairs, many cells
+  EXPECT_EQ(static_cast<int>(a.size()), fast.size());  // no pair twice
+  EXPECT_EQ(a, b);
+}
+
+// Symmetric AA6061-T6 flyer plate at 2 km/s in SPH alone (Mie–Grüneisen, MJC): a slab 20 mm wide
+// far from the axis (r = 50–70 mm), so the hoop terms are small and the centre stays in uniaxial
+// strain until the lateral release from the slab's edges arrives (~7 mm in 1 us at the shocked
+// sound speed). Behind the shock u_p = V/2 and the pressure is the Hugoniot's rho0 (c0 + s u_p) u_p
+// = 17.93 GPa; both within 2% (the elements reach 3%, tests/test_wave_verification.cpp). Averaged
+// over the central 4 mm at depths 1.5–4 mm, behind the smeared front and ahead of the flyer's
+// rear-face release.
+TEST(SphVerification, FlyerPlateHugoniotPressure) {
+  const PartModel model = aa6061_model(EosKind::mie_gruneisen, StrengthKind::mjc);
+  const double dx = 0.2e-3, speed = 2000.0;
+  SphParticleStore P;
+  add_block(P, model, 0, 50e-3, 70e-3, 0.0, 4e-3, dx, 0.0, -speed);
+  add_block(P, model, 1, 50e-3, 70e-3, -8e-3, 0.0, dx, 0.0, 0.0);
+  const SphRun run = run_sph(P, {model, model}, SphParams{}, 1.0e-6);
+  ASSERT_TRUE(run.error.empty()) << run.error;
+  double p = 0, up = 0;
+  int count = 0;
+  for (int i = 0; i < P.size(); ++i) {
+    if (P.part[i] != 1 || std::abs(P.r[i] - 60e-3) > 2e-3 || P.z[i] < -4e-3 || P.z[i] > -1.5e-3) continue;
+    p += P.pressure[i];
+    up += -P.vz[i];
+    ++count;
+  }
+  ASSERT_GT(count, 50);
+  p /= count;
+  up /= count;
+  const double u = 0.5 * speed, hugoniot = 2700.0 * (5240.0 + 1.40 * u) * u;
+  std::printf(
+      "SPH flyer plate: %d particles, %d steps; pressure %.3f GPa, Hugoniot %.3f GPa (%.2f%%), u_p %.1f m/s "
+      "(%.2f%%)\n",
+      P.size(), run.steps, p / 1e9, hugoniot / 1e9, 100 * (p / hugoniot - 1), up, 100 * (up / u - 1));
+  EXPECT_NEAR(p, hugoniot, 0.02 * hugoniot);
+  EXPECT_NEAR(up, u, 0.02 * u);
+}
+
+// An isolated SPH body: a 4 mm cylinder at 1 km/s into a 12 mm disc, both on the axis (so the
+// mirror is in play), Mie–Grüneisen and MJC plasticity, for 2 us. Mass per particle is constant;
+// the pair forces are equal and opposite and the mirror's axial forces cancel in pairs, so the
+// axial momentum is conserved to round-off; the energy (kinetic + internal, viscous heating
+// included) only to the leapfrog's second-order phase error between the work of the forces and
+// the material update's work.
+TEST(SphVerification, IsolatedImpactConservesMassMomentumAndEnergy) {
+  const PartModel model = aa6061_model(EosKind::mie_gruneisen, StrengthKind::mjc);
+  const double dx = 0.2e-3;
+  SphParticleStore P;
+  add_block(P, model, 0, 0.0, 2e-3, 0.0, 4e-3, dx, 0.0, -1000.0);
+  add_block(P, model, 1, 0.0, 6e-3, -3e-3, 0.0, dx, 0.0, 0.0);
+  double mass0 = 0, pz0 = 0, e0 = 0;
+  for (int i = 0; i < P.size(); ++i) {
+    mass0 += P.mass[i];
+    pz0 += P.mass[i] * P.vz[i];
+    e0 += 0.5 * P.mass[i] * P.vz[i] * P.vz[i];
+  }
+  double worst_momentum = 0, worst_energy = 0;
+  const SphRun run = run_sph(P, {model, model}, SphParams{}, 2e-6, [&](double, const SphStep& s) {
+    worst_momentum = std::max(worst_momentum, std::abs(s.totals.momentum_z - pz0) / std::abs(pz0));
+    worst_energy = std::max(worst_energy, std::abs(s.totals.kinetic + s.totals.internal - e0) / e0);
+  });
+  ASSERT_TRUE(run.error.empty()) << run.error;
+  double r_min = 1e30, plastic = 0;
+  for (int i = 0; i < P.size(); ++i) {
+    r_min = std::min(r_min, P.r[i]);
+    plastic = std::max(plastic, P.plastic_strain[i]);
+  }
+  std::printf(
+      "SPH impact: %d particles, %d steps; mass error %.2e, momentum error %.2e, energy error %.2e "
+      "(kinetic %.3f of initial), max plastic strain %.2f, r_min %.3f mm\n",
+      P.size(), run.steps, std::abs(run.last.mass - mass0) / mass0, worst_momentum, worst_energy, run.last.kinetic / e0,
+      plastic, r_min * 1e3);
+  EXPECT_EQ(run.last.mass, mass0);
+  EXPECT_LT(worst_momentum, 1e-12);
+  EXPECT_LT(worst_energy, 1e-2);
+  EXPECT_LT(run.last.kinetic, 0.9 * e0);  // the impact happened: the bodies exchanged energy
+  EXPECT_GT(plastic, 0.05);  // and plastically
+  EXPECT_GT(r_min, 0.0);
+}
+
+// Breathing mode of a thin free ring (R = 50 mm, 1 mm x 1 mm section, 4 x 4 particles): only the
+// hoop terms restore it, at omega = sqrt(E/rho) / R (the element test
+// ThinRingBreathingModeChecksHoopTerms checks the same). Period within 1%, energy within 0.1%.
+TEST(SphVerification, ThinRingBreathingModeChecksHoopTerms) {
+  const PartModel model = aa6061_model(EosKind::linear, StrengthKind::elastic);
+  const double R = 50e-3, dx = 0.25e-3;
+  SphParticleStore P;
+  add_block(P, model, 0, R - 0.5e-3, R + 0.5e-3, 0.0, 1e-3, dx, 1.0, 0.0);
+  std::vector<double> t, v;
+  const SphRun run = run_sph(P, {model}, SphParams{}, 130e-6, [&](double time, const SphStep&) {
+    double mv = 0, m = 0;
+    for (int i = 0; i < P.size(); ++i) {
+      mv += P.mass[i] * P.vr[i];
+      m += P.mass[i];
+    }
+    t.push_back(time);
+    v.push_back(mv / m);
+  });
+  ASSERT_TRUE(run.error.empty()) << run.error;
+  std::vector<double> crossings;
+  for (std::size_t i = 1; i < v.size(); ++i)
+    if (v[i - 1] > 0 && v[i] <= 0) crossings.push_back(t[i - 1] + v[i - 1] / (v[i - 1] - v[i]) * (t[i] - t[i - 1]));
+  ASSERT_GE(crossings.size(), 2u);
+  const double period = crossings[1] - crossings[0];
+  const Material m = test::aa6061();
+  const double expected = 2 * std::numbers::pi * R / std::sqrt(m.youngs_modulus / m.density);
+  const double e0 = run.first.kinetic + run.first.internal, e1 = run.last.kinetic + run.last.internal;
+  std::printf("SPH ring: period %.4f us, closed form %.4f us (%.3f%%), energy change %.2e over %d steps\n",
+              period * 1e6, expected * 1e6, 100 * (period / expected - 1), (e1 - e0) / e0, run.steps);
+  EXPECT_NEAR(period, expected, 0.01 * expected);
+  EXPECT_LT(std::abs(e1 - e0), 1e-3 * e0);  // elastic and smooth: the energy is kept (the elements' bound)
+}
+
+// The axis in a uniform state: a long elastic cylinder (R = 3 mm, 30 rings across, on the axis)
+// translating at 100 m/s while it is squeezed uniformly, v_r = -rate r. Until the release from its
+// free surface arrives (R / c_L = 0.47 us) the exact solution stays uniform: no force anywhere,
+// each ring keeps its velocity, r = r0 (1 - rate t), density rho0 / (1 - rate t)^2 — whatever the
+// distance to the axis. So the rings next to the axis must neither gain nor lose mass (their
+// density stays the bulk's), nor drift off the axis or across it, and the axial momentum is kept
+// to round-off. Read at 0.3 us over the middle third of the length (the end releases have not
+// reached it), the two rows nearest the axis against rows 4–9; with the axis correction off, the
+// same rows show what it corrects.
+namespace {
+struct AxisRun {
+  double drift = 0;  // largest |mean r / r_exact - 1| of the two rows nearest the axis
+  double density_gap = 0;  // (rho of those rows - rho of rows 4–9) / rho of rows 4–9
+  double momentum_error = 0;
+  double r_min = 0;
+  std::string error;
+};
+
+AxisRun squeeze_cylinder_on_axis(bool axis_correction) {
+  const PartModel model = aa6061_model(EosKind::linear, StrengthKind::elastic);
+  const double dx = 0.1e-3, rate = 2e4, t_end = 0.3e-6;
+  SphParticleStore P;
+  add_block(P, model, 0, 0.0, 3e-3, 0.0, 12e-3, dx, 0.0, 100.0);
+  for (int i = 0; i < P.size(); ++i) P.vr[i] = -rate * P.r[i];
+  const std::vector<double> r0 = P.r;
+  double pz0 = 0;
+  for (int i = 0; i < P.size(); ++i) pz0 += P.mass[i] * P.vz[i];
+  SphParams params;
+  params.axis_correction = axis_correction;
+  AxisRun out;
+  const SphRun run = run_sph(P, {model}, params, t_end, [&](double, const SphStep& s) {
+    out.momentum_error = std::max(out.momentum_error, std::abs(s.totals.momentum_z - pz0) / pz0);
+  });
+  out.error = run.error;
+  double drift[2] = {0, 0}, rho_axis = 0, rho_bulk = 0;
+  int rows[2] = {0, 0}, n_bulk = 0;
+  out.r_min = 1e30;
+  for (int i = 0; i < P.size(); ++i) {
+    out.r_min = std::min(out.r_min, P.r[i]);
+    const double z_mid = P.z[i] - 100.0 * run.t;
+    if (z_mid < 4e-3 || z_mid > 8e-3) continue;
+    const int row = static_cast<int>(r0[i] / dx);
+    if (row < 2) {
+      drift[row] += P.r[i] / (r0[i] * (1.0 - rate * run.t)) - 1.0;
+      ++rows[row];
+      rho_axis += P.density[i];
+    } else if (row >= 4 && row < 10) {
+      rho_bulk += P.density[i];
+      ++n_bulk;
+    }
+  }
+  out.drift = std::max(std::abs(drift[0] / rows[0]), std::abs(drift[1] / rows[1]));
+  rho_axis /= rows[0] + rows[1];
+  rho_bulk /= n_bulk;
+  out.density_gap = rho_axis / rho_bulk - 1.0;
+  const double rho_exact = model.density0 / ((1.0 - rate * run.t) * (1.0 - rate * run.t));
+  std::printf(
+      "axis (correction %s): rows 4-9 density %.2f kg/m3, exact %.2f; the two rows at the axis drift %.2f%% "
+      "off their path, density %+.2f%% of the bulk's; momentum error %.1e, r_min %.4f mm\n",
+      axis_correction ? "on" : "off", rho_bulk, rho_exact, 100 * out.drift, 100 * out.density_gap, out.momentum_error,
+      out.r_min * 1e3);
+  return out;
+}
+}  // namespace
+
+// Tolerances: the axis rows' path within 0.5% and density within 1% of the bulk's (the bulk's own
+// compression is 1.2%; the SPH error at a boundary row is of the order of the kernel's own
+// truncation, measured 0.2% and 0.5%); the correction must at least halve the drift it is there for.
+TEST(SphVerification, AxisKeepsAUniformStateUniform) {
+  const AxisRun on = squeeze_cylinder_on_axis(true);
+  ASSERT_TRUE(on.error.empty()) << on.error;
+  EXPECT_LT(on.drift, 5e-3);
+  EXPECT_LT(std::abs(on.density_gap), 1e-2);
+  EXPECT_LT(on.momentum_error, 1e-12);
+  EXPECT_GT(on.r_min, 0.0);
+  const AxisRun off = squeeze_cylinder_on_axis(false);
+  ASSERT_TRUE(off.error.empty()) << off.error;
+  EXPECT_GT(off.drift, 2.0 * on.drift);
+}
