@@ -19,9 +19,10 @@
 // gives the density by continuity, d rho/dt = -rho tr D, and feeds the elements' pointwise
 // material update (material_point.hpp: Jaumann rate, radial return, Mie–Grüneisen energy
 // closure) unchanged. The axis r = 0 is a mirror: each particle within reach of it has a ghost at
-// -r with v_r, s_rz reversed (as Spheral's RZ problems reflect at the axis; LLNL/spheral,
-// src/SPH/SolidSPHRZ.cc, read for the structure of the RZ derivatives, not copied). docs/solver.md
-// "SPH particles" gives the equations in full, the axis correction and the measured figures.
+// -r with v_r, s_rz reversed, plus a correction for what the mirror misses (sph_axisymmetric.cpp).
+// LLNL/spheral's src/SPH/SolidSPHRZ.cc was read for the structure of the RZ derivatives (it uses
+// the non-conservative "naive" area-mass form; nothing copied). docs/solver.md "SPH particles"
+// gives the equations in full, the axis correction and the measured figures.
 #include <string>
 #include <vector>
 
