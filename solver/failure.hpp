@@ -26,7 +26,7 @@ inline double cockcroft_latham_increment(double sigma_1, double plastic_strain_i
 // Tc = 0.9 Tm (SPEC §1) scales with it as the melt temperature does in the Steinberg–Cochran–Guinan
 // (Lindemann) law, Tm(eta) = Tm0 exp(2a (1 - 1/eta)) eta^(2 (Gamma0 - a - 1/3)), with the
 // equation of state's own Gamma0 and a (Steinberg, Cochran & Guinan, J. Appl. Phys. 51 (1980)
-// 1498). A shocked element is not molten at 3000 K under 90 GPa (the law gives 3.6 Tc there); it
+// 1498). A shocked element is far from molten at 3000 K under 90 GPa (the law gives 3.5 Tc there); it
 // melts on release, and converting it then lets its particles keep the release's velocity instead
 // of the shock's (docs/studies/temperature_failure.md). gamma0 = 0 (no Grüneisen EOS): Tc itself.
 inline double critical_temperature_at(double tc, double eta, double gamma0, double a) {
