@@ -66,11 +66,36 @@ void count(ConversionCounts& counts, const FailedElements::Entry& entry) {
   }
 }
 
+// An SPH particle continues its element's material point (issue 13): the density m / V of the
+// one-point element (uniform, so every sub-cell has it), its stress, plastic strain, temperature
+// and sound speed, and its share of the internal energy. Positions, velocities and masses stay in
+// the ParticleStore (the caller pushes them); the SPH store holds copies its loops refresh.
+void push_sph_state(SphParticleStore& sph, const ElementStore& elems, int e, double volume_fraction) {
+  sph.r.push_back(0.0);
+  sph.z.push_back(0.0);
+  sph.vr.push_back(0.0);
+  sph.vz.push_back(0.0);
+  sph.mass.push_back(elems.mass[e] * volume_fraction);
+  sph.density.push_back(elems.mass[e] / elems.volume[e]);
+  sph.h.push_back(0.0);  // from the area m / (rho r): initialise_sph
+  sph.pressure.push_back(elems.pressure[e]);
+  sph.s_rr.push_back(elems.s_rr[e]);
+  sph.s_zz.push_back(elems.s_zz[e]);
+  sph.s_tt.push_back(elems.s_tt[e]);
+  sph.s_rz.push_back(elems.s_rz[e]);
+  sph.plastic_strain.push_back(elems.plastic_strain[e]);
+  sph.temperature.push_back(elems.temperature[e]);
+  sph.energy.push_back(elems.energy[e] * volume_fraction);
+  sph.sound_speed.push_back(elems.sound_speed[e]);
+  sph.part.push_back(elems.part[e]);
+}
+
 }  // namespace
 
 ConversionParams ConversionParams::from(const SolverSpec& solver) {
   ConversionParams p;
   p.split = solver.particles_per_element == 9 ? 3 : solver.particles_per_element == 4 ? 2 : 1;
+  p.sph = solver.particle_kind == ParticleKind::sph;
   return p;
 }
 
@@ -128,6 +153,7 @@ void convert_failed_elements(State& s, const ConversionParams& params, FailedEle
       P.part.push_back(elems.part[e]);
       P.mode.push_back(entry.mode);
       P.element.push_back(e);
+      if (params.sph) push_sph_state(s.sph, elems, e, c.volume_fraction);
       element_area += c.area;
     }
 

@@ -40,6 +40,7 @@ class FailedElements {
 
 struct ConversionParams {
   int split = 1;  // particles per element along each of r and z (solver.particles_per_element = split^2)
+  bool sph = false;  // solver.particle_kind "sph": each particle also gets its element's SPH state
   static ConversionParams from(const SolverSpec& solver);
 };
 

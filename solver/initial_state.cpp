@@ -74,6 +74,7 @@ State initial_state(const Scene& scene, const std::vector<PartModel>& models) {
   pc.friction = sp.friction;
   pc.damping_ratio = sp.particle_damping;
   pc.closing_fraction = sp.contact_closing_fraction;
+  pc.particle_pairs = sp.particle_kind == ParticleKind::des;
   s.particle_contact = std::make_unique<ParticleContact>(pc);
   return s;
 }

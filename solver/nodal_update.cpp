@@ -37,15 +37,15 @@ void advance_nodes(State& s, double dt) {
   s.tally.contact_work += wc * dt;
 }
 
-void advance_particles(State& s, double dt) {
+void advance_particles(State& s, double dt, ParticleBodyForces body) {
   // Particles move ballistically between contacts (leapfrog, like the nodes). A ring that reaches
   // the axis passes through it as its mirror image: r -> -r, v_r -> -v_r.
   double ke = 0, pz = 0, wc = 0;
   ParticleStore& P = s.particles;
   for (int i = 0; i < P.size(); ++i) {
     const double inv_m = 1.0 / P.mass[i];
-    const double vr = P.vr[i] + dt * P.fr[i] * inv_m;
-    const double vz = P.vz[i] + dt * P.fz[i] * inv_m;
+    const double vr = P.vr[i] + dt * (body.fr ? P.fr[i] + body.fr[i] : P.fr[i]) * inv_m;
+    const double vz = P.vz[i] + dt * (body.fz ? P.fz[i] + body.fz[i] : P.fz[i]) * inv_m;
     wc -= P.fr[i] * 0.5 * (vr + P.vr[i]) + P.fz[i] * 0.5 * (vz + P.vz[i]);
     P.vr[i] = vr;
     P.vz[i] = vz;

@@ -8,6 +8,13 @@
 namespace hvi {
 
 void advance_nodes(State& s, double dt);
-void advance_particles(State& s, double dt);
+// The particles' forces other than contact (the SPH pair forces, per radian: sph_coupling.hpp),
+// added to the contact forces in the kick; their work is not contact work (it is the SPH
+// particles' internal energy change), so the ledger leaves it out of contact_work.
+struct ParticleBodyForces {
+  const double* fr = nullptr;
+  const double* fz = nullptr;
+};
+void advance_particles(State& s, double dt, ParticleBodyForces body = {});
 
 }  // namespace hvi

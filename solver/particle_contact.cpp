@@ -389,7 +389,8 @@ int ParticleContact::apply(ParticleStore& particles, NodeStore& nodes, const Pen
   last_face_.resize(particles.size(), -1);
   if (faces_renumbered) last_face_.assign(particles.size(), -1);
   this_face_.assign(particles.size(), -1);
-  const int touching = particle_pairs(particles, dt) + particle_faces(particles, nodes, surfaces, dt);
+  const int touching =
+      (params_.particle_pairs ? particle_pairs(particles, dt) : 0) + particle_faces(particles, nodes, surfaces, dt);
   // While springs are loaded or about to be, resolve each contact in about ten steps or more (the
   // contact lasts pi / omega = pi dt_k / sqrt(s); at s = 0.4 that is ~5 dt_k, so dt <= dt_k / 2).
   if (touching > 0) dt_limit_ = std::min(dt_limit_, kContactStepFraction * dt_stiffness_);

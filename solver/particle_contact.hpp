@@ -26,6 +26,10 @@ struct ParticleContactParams {
   double friction = 0.01;
   double damping_ratio = 1.0;  // SolverSpec::particle_damping
   double closing_fraction = 0.4;
+  // Springs between particles. Off with solver.particle_kind "sph": every particle is then an SPH
+  // particle, and SPH particles interact with each other as a continuum (sph_coupling.hpp), not
+  // through contact; their contact with the element faces stays.
+  bool particle_pairs = true;
 };
 
 class ParticleContact {

@@ -47,6 +47,11 @@ struct MeshSpec {
   double max_size = 2e-3;  // plate: coarsest radial element width
 };
 
+// What a converted element becomes (SPEC §1): a rigid discrete element that interacts only through
+// contact (the published method), or an SPH particle that keeps the element's stress and material
+// model and interacts with the other SPH particles as a continuum (issue 13; docs/solver.md).
+enum class ParticleKind { des, sph };
+
 struct SolverSpec {
   double cfl_safety = 0.67;  // f in dt = f * min dt_e (SPEC §1, f <= 0.9)
   double bulk_viscosity_quadratic = 1.5;
@@ -64,6 +69,7 @@ struct SolverSpec {
   double particle_damping = 1.0;
   double particle_penalty = 0.4;  // s of the particle springs, k = s m* / dt_first^2
   int particles_per_element = 1;  // a converted element becomes n x n particles (1, 4 or 9; SPEC §1)
+  ParticleKind particle_kind = ParticleKind::des;
   double energy_error_limit = 0.05;  // a run whose energy error exceeds this stops with status error
   double erosion_dt_ratio = 0.05;  // with failure on: an element whose step falls below this fraction of
       // the initial element step converts to a particle

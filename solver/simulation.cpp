@@ -37,6 +37,7 @@ Simulation::Simulation(const Scene& scene, const RunOptions& options)
       state_(initial_state(scene, element_update_.models)),
       failure_check_(state_, element_update_.models),
       output_(scene, options.output_dir) {
+  if (scene.solver.particle_kind == ParticleKind::sph) sph_ = std::make_unique<SphCoupling>(element_update_.models);
   result_.elements = state_.elems.size();
   result_.nodes = state_.nodes.size();
 }
@@ -103,20 +104,32 @@ bool Simulation::step() {
 
   calc_forces_for_elems(s, hourglass_);
   calc_contact_forces(s, dt, dt_first_);
-  advance_nodes(s, dt);
-  advance_particles(s, dt);
+  if (sph_) {
+    // SPH particles: their pair forces at the same x^n join the contact forces in one kick, and
+    // their material update follows on the new geometry (sph_coupling.hpp).
+    if (std::string error = sph_->calc_sph_forces(s, dt); !error.empty()) return stop(error);
+    advance_nodes(s, dt);
+    advance_particles(s, dt, {sph_->force_r(), sph_->force_z()});
+    if (std::string error = sph_->update_sph_particles(s, dt); !error.empty()) return stop(error);
+  } else {
+    advance_nodes(s, dt);
+    advance_particles(s, dt);
+  }
   s.t += dt;
   ++steps_;
   wake_dormant_parts();
   const ElementUpdate update = update_elems(s, element_update_, dt, failed_);
   if (!update.ok()) return stop(update.error);
   if (element_update_.failure) failure_check_.run(s, failed_);
+  const int particles_before = s.particles.size();
   convert_failed_elements(s, conversion_, failed_);
+  if (sph_) sph_->add_sph_particles(s, particles_before);
 
-  const StepChoice next =
-      next_time_step({update.dt_min, s.solid_contact->time_step_limit(s.nodes, scene_.solver.contact_closing_fraction),
-                      s.particle_contact->time_step_limit()},
-                     dt_first_, time_step_);
+  StepConstraints constraints{update.dt_min,
+                              s.solid_contact->time_step_limit(s.nodes, scene_.solver.contact_closing_fraction),
+                              s.particle_contact->time_step_limit()};
+  if (sph_) constraints.sph_particles = sph_->time_step_limit();
+  const StepChoice next = next_time_step(constraints, dt_first_, time_step_);
   if (!next.ok()) return stop(next.error);
   dt_ = next.dt;
   min_dt_ = std::min(min_dt_, dt_);

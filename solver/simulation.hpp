@@ -18,6 +18,7 @@
 #include "run_result.hpp"
 #include "scene.hpp"
 #include "solver.hpp"
+#include "sph_coupling.hpp"
 #include "state.hpp"
 #include "time_step_control.hpp"
 
@@ -52,6 +53,7 @@ class Simulation {
   EnergyGuardParams energy_guard_;
 
   State state_;
+  std::unique_ptr<SphCoupling> sph_;  // solver.particle_kind "sph" only
   FailureCheck failure_check_;  // the failure criteria over each part's material length
   FailedElements failed_;  // elements that failed this step, converted after the update
   RunOutput output_;

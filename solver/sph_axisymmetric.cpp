@@ -76,10 +76,10 @@ double symmetric_slope_over_distance(double d, double ha, double hb) {
 }  // namespace
 
 double initialise_sph(SphParticleStore& P, const std::vector<PartModel>& models, const SphParams& params,
-                      SphWorkspace& work) {
+                      SphWorkspace& work, int first) {
   const int n = P.size();
   double dt = std::numeric_limits<double>::max();
-  for (int i = 0; i < n; ++i) {
+  for (int i = first; i < n; ++i) {
     const PartModel& m = models[P.part[i]];
     P.h[i] = smoothing_length(params, P.mass[i], P.density[i], P.r[i]);
     const double mu = P.density[i] / m.density0 - 1.0, v0 = P.mass[i] / m.density0;
@@ -94,10 +94,8 @@ double initialise_sph(SphParticleStore& P, const std::vector<PartModel>& models,
   return dt;
 }
 
-SphStep advance_sph(SphParticleStore& P, const std::vector<PartModel>& models, const SphParams& params, SphWorkspace& w,
-                    double dt) {
+std::string calc_sph_accelerations(SphParticleStore& P, const SphParams& params, SphWorkspace& w) {
   const int n = P.size();
-  SphStep out;
   for (int i = 0; i < n; ++i) P.h[i] = smoothing_length(params, P.mass[i], P.density[i], P.r[i]);
 
   // --- Forces at x^n from sigma^n (pair loop), with the viscosity of v^{n-1/2}. -----------------
@@ -135,10 +133,7 @@ SphStep advance_sph(SphParticleStore& P, const std::vector<PartModel>& models, c
     const bool b_real = b < n;
     const double dr = w.r[a] - w.r[b], dz = w.z[a] - w.z[b];
     const double d = std::hypot(dr, dz);
-    if (!(d > 0.0)) {
-      out.error = "two SPH particles at the same place";
-      return out;
-    }
+    if (!(d > 0.0)) return "two SPH particles at the same place";
     const double ha = P.h[i], hb = P.h[j], h_mean = 0.5 * (ha + hb);
     const double g = symmetric_slope_over_distance(d, ha, hb);
     const double gr = g * dr, gz = g * dz;  // grad_a W_ab
@@ -192,14 +187,16 @@ SphStep advance_sph(SphParticleStore& P, const std::vector<PartModel>& models, c
     w.axis_acceleration[i] *= -s_rr / rho_r;
     w.ar[i] += -s_tt / rho_r + w.axis_acceleration[i];
   }
-
-  // --- v^{n-1/2} -> v^{n+1/2}. ---------------------------------------------------------------------
   w.vr_old.assign(P.vr.begin(), P.vr.end());
   w.vz_old.assign(P.vz.begin(), P.vz.end());
-  for (int i = 0; i < n; ++i) {
-    P.vr[i] += dt * w.ar[i];
-    P.vz[i] += dt * w.az[i];
-  }
+  return {};
+}
+
+SphStep update_sph_material(SphParticleStore& P, const std::vector<PartModel>& models, const SphParams& params,
+                            SphWorkspace& w, double dt) {
+  const int n = P.size(), np = static_cast<int>(w.particle.size()), npairs = w.pairs.size();
+  const double alpha = params.viscosity_linear, beta = params.viscosity_quadratic;
+  SphStep out;
   // The viscous and artificial-stress pair forces heat the pair by minus their work on the mean
   // velocities, half to each (a ghost's half is its mirror pair's).
   for (int k = 0; k < npairs; ++k) {
@@ -297,12 +294,6 @@ SphStep advance_sph(SphParticleStore& P, const std::vector<PartModel>& models, c
     out.totals.internal += 0.5 * (P.energy[i] + mp.eos.energy);
     P.energy[i] = mp.eos.energy;
     P.density[i] = rho;
-    P.r[i] += dt * P.vr[i];
-    P.z[i] += dt * P.vz[i];
-    if (!(P.r[i] > 0.0)) {
-      out.error = "SPH particle " + std::to_string(i) + " crossed the axis";
-      return out;
-    }
     const double k = eos_bulk_stiffness(model.eos, mu, mp.eos.energy / v0, mp.eos.pressure);
     const double c = sound_speed(model, k, rho);
     if (!(c > 0.0 && std::isfinite(c))) {
@@ -310,11 +301,34 @@ SphStep advance_sph(SphParticleStore& P, const std::vector<PartModel>& models, c
       return out;
     }
     P.sound_speed[i] = c;
-    const double h = smoothing_length(params, P.mass[i], rho, P.r[i]);
+    const double h = smoothing_length(params, P.mass[i], rho, std::abs(P.r[i] + dt * P.vr[i]));  // at x^{n+1}
     const double speed = std::hypot(P.vr[i], P.vz[i]);
     dt_next = std::min(dt_next, params.courant * h / (c + speed + 1.2 * (alpha * c + beta * w.max_mu[i])));
   }
   out.dt_next = dt_next;
+  return out;
+}
+
+SphStep advance_sph(SphParticleStore& P, const std::vector<PartModel>& models, const SphParams& params, SphWorkspace& w,
+                    double dt) {
+  SphStep out;
+  out.error = calc_sph_accelerations(P, params, w);
+  if (!out.error.empty()) return out;
+  const int n = P.size();
+  for (int i = 0; i < n; ++i) {  // v^{n-1/2} -> v^{n+1/2}
+    P.vr[i] += dt * w.ar[i];
+    P.vz[i] += dt * w.az[i];
+  }
+  out = update_sph_material(P, models, params, w, dt);
+  if (!out.error.empty()) return out;
+  for (int i = 0; i < n; ++i) {  // x^{n+1} = x^n + dt v^{n+1/2}
+    P.r[i] += dt * P.vr[i];
+    P.z[i] += dt * P.vz[i];
+    if (!(P.r[i] > 0.0)) {
+      out.error = "SPH particle " + std::to_string(i) + " crossed the axis";
+      return out;
+    }
+  }
   return out;
 }
 

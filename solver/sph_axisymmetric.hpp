@@ -72,13 +72,26 @@ struct SphStep {
   std::string error;  // non-empty: the state is no longer valid (non-finite, off the axis, ...)
 };
 
-// Smoothing lengths, pressure and sound speed from the particles' density and energy; the first
-// stable step. The density, energy, mass and stress must be set.
+// Smoothing lengths, pressure and sound speed from the particles' density and energy, for the
+// particles from `first` on (those just made); their stable step. The density, energy, mass and
+// stress must be set.
 double initialise_sph(SphParticleStore& particles, const std::vector<PartModel>& models, const SphParams& params,
-                      SphWorkspace& work);
+                      SphWorkspace& work, int first = 0);
 
-// One leapfrog step of length dt: forces at x^n from sigma^n, v^{n-1/2} -> v^{n+1/2},
-// rates on the half-step geometry, material update to n+1, x^{n+1} = x^n + dt v^{n+1/2}.
+// The two halves of a step, so a caller that moves the particles itself (the coupled cycle,
+// simulation.cpp, which adds contact forces first) can put its own kick and drift in between:
+// 1. the accelerations at x^n from sigma^n, with the viscosity of v^{n-1/2}: work.ar, work.az
+//    (per unit mass; the pair forces are equal and opposite), and v^{n-1/2} kept for the heating;
+std::string calc_sph_accelerations(SphParticleStore& particles, const SphParams& params, SphWorkspace& work);
+// 2. with the velocities now v^{n+1/2} (whatever forces made them) and the positions still x^n:
+//    the heating by the viscous and artificial-stress forces, the rates on the half-step geometry
+//    x^n + dt/2 v^{n+1/2}, the material update to n+1 and the next stable step (the smoothing
+//    length at x^{n+1}). The positions are left for the caller to move.
+SphStep update_sph_material(SphParticleStore& particles, const std::vector<PartModel>& models, const SphParams& params,
+                            SphWorkspace& work, double dt);
+
+// One leapfrog step of length dt for an SPH-only body: 1, v^{n-1/2} -> v^{n+1/2}, 2, then
+// x^{n+1} = x^n + dt v^{n+1/2}.
 SphStep advance_sph(SphParticleStore& particles, const std::vector<PartModel>& models, const SphParams& params,
                     SphWorkspace& work, double dt);
 

@@ -10,6 +10,7 @@
 #include "dormant_parts.hpp"
 #include "particle_contact.hpp"
 #include "penalty_contact.hpp"
+#include "sph_particles.hpp"
 #include "stores.hpp"
 
 namespace hvi {
@@ -34,7 +35,7 @@ struct EnergyTally {
   double hourglass_work = 0;
   double contact_work = 0;  // absorbed by every contact force
   double particle_contact_work = 0;  // the particles' side of contact_work
-  double particle_energy = 0;  // internal energy carried by particles
+  double particle_energy = 0;  // internal energy carried by particles (SPH: the mean of n and n+1)
   double eroded = 0;  // kinetic energy lost by conversion (node shares -> one velocity)
   double momentum_z = 0;
 };
@@ -50,6 +51,9 @@ struct State {
   NodeStore nodes;
   ElementStore elems;
   ParticleStore particles;
+  // With solver.particle_kind "sph": the SPH state of each particle, index-aligned with
+  // `particles`, which keeps the positions, velocities and masses (sph_coupling.hpp); else empty.
+  SphParticleStore sph;
   std::vector<int> node_live_elems;  // live elements around each node
 
   double t = 0;  // s from the start of the run

@@ -14,17 +14,20 @@ const char* describe(StepLimiter limiter) {
     case StepLimiter::element: return "an element";
     case StepLimiter::solid_contact: return "solid contact closing speed";
     case StepLimiter::particle_contact: return "particle contact closing speed";
+    case StepLimiter::sph_particles: return "an SPH particle";
   }
   return "";
 }
 
 StepChoice next_time_step(const StepConstraints& c, double dt_first, const TimeStepParams& params) {
   const double dt_elements = params.cfl_safety * c.element;
-  const double dt_next = std::min({dt_elements, c.solid_contact, c.particle_contact});
+  // The SPH step already carries its own Courant number (SphParams::courant).
+  const double dt_next = std::min({dt_elements, c.solid_contact, c.particle_contact, c.sph_particles});
   StepChoice choice;
-  choice.limited_by = dt_next == dt_elements       ? StepLimiter::element
-                      : dt_next == c.solid_contact ? StepLimiter::solid_contact
-                                                   : StepLimiter::particle_contact;
+  choice.limited_by = dt_next == dt_elements          ? StepLimiter::element
+                      : dt_next == c.solid_contact    ? StepLimiter::solid_contact
+                      : dt_next == c.particle_contact ? StepLimiter::particle_contact
+                                                      : StepLimiter::sph_particles;
   if (!(dt_next > 0.0) || std::isnan(dt_next)) {
     choice.error = "time step is not finite";
     return choice;

@@ -1,8 +1,9 @@
 #pragma once
 // Time-step control (SPEC §1, §9): the next step is the smallest of every constraint — the
 // stiffest element's CFL step, the solid contact's and the particle contact's closing-speed
-// limits — guarded against NaN and collapse, and capped at twice the first step (the particle
+// limits, the SPH particles' Courant step — guarded against NaN and collapse, and capped at twice the first step (the particle
 // springs' stability bound, contact_forces.hpp). A pure reduction: it says which constraint won.
+#include <limits>
 #include <string>
 
 #include "artificial_viscosity.hpp"
@@ -15,13 +16,14 @@ struct TimeStepParams {
   double dt_collapse_ratio = 0;  // solver.dt_collapse_ratio: below this fraction of the first step the run stops
 };
 
-enum class StepLimiter { element, solid_contact, particle_contact };
+enum class StepLimiter { element, solid_contact, particle_contact, sph_particles };
 const char* describe(StepLimiter limiter);
 
 struct StepConstraints {
   double element = 0;  // smallest stable element step, before the CFL safety factor
   double solid_contact = 0;  // PenaltyContact::time_step_limit
   double particle_contact = 0;  // ParticleContact::time_step_limit
+  double sph_particles = std::numeric_limits<double>::infinity();  // SphCoupling::time_step_limit (none: DES)
 };
 
 struct StepChoice {

@@ -264,6 +264,7 @@ TEST(ConfigScene, OutOfRangeRefused) {
   expect_scene_refused([](json& s) { s["solver"]["cfl_safety"] = 1.0; }, "solver.cfl_safety", "<= 0.9");
   expect_scene_refused([](json& s) { s["solver"]["particles_per_element"] = 2; }, "solver.particles_per_element",
                        "must be 1, 4 or 9");
+  expect_scene_refused([](json& s) { s["solver"]["particle_kind"] = "fem"; }, "solver.particle_kind", "sph");
   expect_scene_refused([](json& s) { s["mesh"]["size_mm"] = 0; }, "mesh.size_mm", "> 0");
   expect_scene_refused([](json& s) { s["mesh"]["projectile_size_mm"] = -0.1; }, "mesh.projectile_size_mm", ">= 0");
   expect_scene_refused([](json& s) { s["mesh"]["projectile_size_mm"] = 51; }, "mesh.projectile_size_mm", "<= 50");

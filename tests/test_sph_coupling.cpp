@@ -1,0 +1,131 @@
+// SPH debris in the cycle (issue 13, second slice; docs/solver.md "SPH debris in the cycle"): a
+// Piekutowski shot (4-1360, 0.465 mm plate at 6.62 km/s) on a coarse 0.5 mm mesh, 4 us after
+// first contact, the plate free so that the whole run's axial momentum is conserved, run with
+// solver.particle_kind "sph" and "des" on the same scene.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "scene_io.hpp"
+#include "simulation.hpp"
+
+using namespace hvi;
+
+namespace {
+
+struct Shot {
+  RunResult result;
+  double mass0 = 0, mass1 = 0;  // total mass (nodes + particles) at the start and the end
+  int sph_particles = 0;
+  double max_abs_pressure = 0;  // over the SPH particles at the end
+  bool des_pair_force = false;  // a DES particle–particle contact force acted in some step
+  State final_state;
+};
+
+double total_mass(const State& s) {
+  double m = 0;
+  for (int n = 0; n < s.nodes.size(); ++n) m += s.nodes.mass[n];
+  for (int i = 0; i < s.particles.size(); ++i) m += s.particles.mass[i];
+  return m;
+}
+
+Scene shot_scene(const std::string& kind) {
+  std::vector<std::string> sets = {"mesh.size_mm=0.5",  "time.end_us=4",         "time.snapshots_us=[]",
+                                   "output.hdf5=false", "output.pictures=false", "target.fix_outer_edge=false"};
+  if (!kind.empty()) sets.push_back("solver.particle_kind=" + kind);
+  return load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/piekutowski/4-1360.json", sets);
+}
+
+Shot run_shot(const Scene& scene) {
+  Shot shot;
+  Simulation sim(scene, {});
+  sim.begin();
+  shot.mass0 = total_mass(sim.state());
+  while (sim.step())
+    for (double f : sim.state().particle_contact->pair_axial_force_by_part()) shot.des_pair_force |= f != 0.0;
+  shot.result = sim.finish();
+  const State& s = sim.state();
+  shot.mass1 = total_mass(s);
+  shot.sph_particles = s.sph.size();
+  for (int i = 0; i < s.sph.size(); ++i)
+    shot.max_abs_pressure = std::max(shot.max_abs_pressure, std::abs(s.sph.pressure[i]));
+  shot.final_state.nodes = s.nodes;
+  shot.final_state.particles = s.particles;
+  return shot;
+}
+
+const Shot& sph_shot() {
+  static const Shot shot = run_shot(shot_scene("sph"));
+  return shot;
+}
+const Shot& des_shot() {
+  static const Shot shot = run_shot(shot_scene("des"));
+  return shot;
+}
+
+double mass_error(const Shot& s) { return std::abs(s.mass1 - s.mass0) / s.mass0; }
+
+// The largest part's unaccounted momentum (RunResult::momentum_budget), over the impact momentum.
+double budget_error(const Shot& s) {
+  double worst = 0, scale = 0;
+  for (const auto& b : s.result.momentum_budget) scale = std::max(scale, std::abs(b.initial));
+  for (const auto& b : s.result.momentum_budget) worst = std::max(worst, std::abs(b.unaccounted()));
+  return worst / scale;
+}
+
+}  // namespace
+
+TEST(SphCoupling, ConvertedElementsBecomeSphParticlesThatCarryPressure) {
+  const Shot& s = sph_shot();
+  ASSERT_EQ(s.result.status, RunStatus::ok) << s.result.error;
+  std::printf("sph: %ld steps, %d particles, energy error %.3g, wall %.2f s\n", s.result.steps, s.result.particles,
+              s.result.energy_error, s.result.wall_s);
+  EXPECT_LT(s.result.energy_error, shot_scene("sph").solver.energy_error_limit);
+  EXPECT_GT(s.result.converted_elements, 50);
+  EXPECT_EQ(s.sph_particles, s.result.particles);  // index-aligned with the ParticleStore
+  EXPECT_GT(s.max_abs_pressure, 1e6);  // they are a continuum, not rigid rings
+  EXPECT_FALSE(s.des_pair_force);  // SPH pairs replace the DES springs
+  // The DES run of the same scene has particle springs (what the SPH run replaced).
+  EXPECT_TRUE(des_shot().des_pair_force);
+  EXPECT_EQ(des_shot().sph_particles, 0);
+}
+
+// Conversion moves mass and momentum exactly in both kinds; the SPH pair forces are equal and
+// opposite and the particle–face coupling is pairwise, so the sph run must be as tight as the des
+// run. The figures are round-off (measured ~1e-16 mass, ~1e-15 momentum): "no worse than 2x des"
+// is asserted above a floor of 1e-13, below which a ratio of round-off is noise.
+TEST(SphCoupling, MassAndMomentumAsTightAsDes) {
+  const Shot& s = sph_shot();
+  const Shot& d = des_shot();
+  ASSERT_EQ(s.result.status, RunStatus::ok) << s.result.error;
+  ASSERT_EQ(d.result.status, RunStatus::ok) << d.result.error;
+  std::printf("mass error: des %.3g, sph %.3g\n", mass_error(d), mass_error(s));
+  std::printf("momentum error: des %.3g, sph %.3g\n", d.result.momentum_error, s.result.momentum_error);
+  std::printf("momentum budget unaccounted: des %.3g, sph %.3g\n", budget_error(d), budget_error(s));
+  std::printf("energy error: des %.3g, sph %.3g; wall: des %.2f s, sph %.2f s; steps: des %ld, sph %ld\n",
+              d.result.energy_error, s.result.energy_error, d.result.wall_s, s.result.wall_s, d.result.steps,
+              s.result.steps);
+  constexpr double kRoundOff = 1e-13;
+  EXPECT_LE(mass_error(s), std::max(2.0 * mass_error(d), kRoundOff));
+  EXPECT_LE(s.result.momentum_error, std::max(2.0 * d.result.momentum_error, kRoundOff));
+  EXPECT_LE(budget_error(s), std::max(2.0 * budget_error(d), kRoundOff));
+}
+
+// The option absent is "des", bit for bit: the same steps, ledger and final state.
+TEST(SphCoupling, DesIsTheDefaultBitForBit) {
+  const Shot absent = run_shot(shot_scene(""));
+  const Shot& des = des_shot();
+  ASSERT_EQ(absent.result.status, RunStatus::ok) << absent.result.error;
+  EXPECT_EQ(absent.result.steps, des.result.steps);
+  EXPECT_EQ(absent.result.final_dt, des.result.final_dt);
+  EXPECT_EQ(absent.result.final_energy.total(), des.result.final_energy.total());
+  EXPECT_EQ(absent.result.momentum_error, des.result.momentum_error);
+  EXPECT_EQ(absent.final_state.nodes.r, des.final_state.nodes.r);
+  EXPECT_EQ(absent.final_state.nodes.vz, des.final_state.nodes.vz);
+  EXPECT_EQ(absent.final_state.particles.z, des.final_state.particles.z);
+  EXPECT_EQ(absent.final_state.particles.vz, des.final_state.particles.vz);
+}
