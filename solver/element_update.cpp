@@ -74,19 +74,13 @@ ElementUpdate update_elems(State& s, const ElementUpdateParams& params, double d
     const double length = quad_length(r, z, gn.area);
     const double q = bulk_viscosity(params.viscosity, rho, length, elems.sound_speed[e], d.trace);
 
-    DeviatoricState st{elems.s_rr[e], elems.s_zz[e],           elems.s_tt[e],
-                       elems.s_rz[e], elems.plastic_strain[e], elems.temperature[e]};
+    DeviatoricState st = deviatoric_state_of(elems, e);
     const MaterialPointUpdate mp =
         update_material_point(model, st, d, dt, rho, mu, elems.energy[e], elems.pressure[e], q, dv, gh.volume, v0);
     const PressureUpdate& pu = mp.eos;
     if (!std::isfinite(pu.pressure) || !std::isfinite(st.s_rr) || !std::isfinite(st.s_rz))
       return {0.0, "non-finite stress in element " + std::to_string(e)};
-    elems.s_rr[e] = st.s_rr;
-    elems.s_zz[e] = st.s_zz;
-    elems.s_tt[e] = st.s_tt;
-    elems.s_rz[e] = st.s_rz;
-    elems.plastic_strain[e] = st.plastic_strain;
-    elems.temperature[e] = st.temperature;
+    store_deviatoric_state(elems, e, st);
     elems.pressure[e] = pu.pressure;
     elems.energy[e] = pu.energy;
     elems.viscosity[e] = q;

@@ -29,6 +29,22 @@ inline double shock_heated_temperature(const PartModel& model, double temperatur
   return t;
 }
 
+// A store's material point i (ElementStore or SphParticleStore: the same field names), read into
+// and written back from the DeviatoricState the update works on.
+template <class Store>
+DeviatoricState deviatoric_state_of(const Store& store, int i) {
+  return {store.s_rr[i], store.s_zz[i], store.s_tt[i], store.s_rz[i], store.plastic_strain[i], store.temperature[i]};
+}
+template <class Store>
+void store_deviatoric_state(Store& store, int i, const DeviatoricState& st) {
+  store.s_rr[i] = st.s_rr;
+  store.s_zz[i] = st.s_zz;
+  store.s_tt[i] = st.s_tt;
+  store.s_rz[i] = st.s_rz;
+  store.plastic_strain[i] = st.plastic_strain;
+  store.temperature[i] = st.temperature;
+}
+
 struct MaterialPointUpdate {
   PressureUpdate eos;  // pressure and internal energy (per radian) at n+1
   double plastic_strain_increment;  // d eps_p over the step, for the damage increment

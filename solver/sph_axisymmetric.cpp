@@ -272,19 +272,14 @@ SphStep update_sph_material(SphParticleStore& P, const std::vector<PartModel>& m
     double energy = P.energy[i], q = 0.0;
     if (dv < 0.0 && w.heating[i] > 0.0) q = w.heating[i] / -dv;
     else energy += w.heating[i];
-    DeviatoricState st{P.s_rr[i], P.s_zz[i], P.s_tt[i], P.s_rz[i], P.plastic_strain[i], P.temperature[i]};
+    DeviatoricState st = deviatoric_state_of(P, i);
     const MaterialPointUpdate mp =
         update_material_point(model, st, d, dt, rho, mu, energy, P.pressure[i], q, dv, 0.5 * (v_old + v_new), v0);
     if (!std::isfinite(mp.eos.pressure) || !std::isfinite(st.s_rr) || !std::isfinite(st.s_rz)) {
       out.error = "non-finite stress in SPH particle " + std::to_string(i);
       return out;
     }
-    P.s_rr[i] = st.s_rr;
-    P.s_zz[i] = st.s_zz;
-    P.s_tt[i] = st.s_tt;
-    P.s_rz[i] = st.s_rz;
-    P.plastic_strain[i] = st.plastic_strain;
-    P.temperature[i] = st.temperature;
+    store_deviatoric_state(P, i, st);
     P.pressure[i] = mp.eos.pressure;
     // The totals pair the kinetic energy of v^{n+1/2} with the mean of the internal energies at n
     // and n+1, as the elements' ledger does (state.hpp EnergyTally::internal).
