@@ -26,9 +26,14 @@ void FailureCheck::run(State& s, FailedElements& failed) {
     if (any_dormant && s.dormant.asleep(elems.part[e])) continue;
     const PartModel& model = models_[elems.part[e]];
     const double damage = average_.averages(e) ? average_.mean(elems.damage, e) : elems.damage[e];
+    const double eta = elems.volume0[e] / elems.volume[e];
+    // The melt line only rises with compression (Tc(eta) >= Tc for eta >= 1): a compressed or
+    // unstrained element below Tc and short of full damage cannot fail, and the exp/pow of
+    // critical_temperature_at is left out of this per-element, per-step loop.
+    if (damage < 1.0 && eta >= 1.0 && elems.temperature[e] < model.critical_temperature) continue;
     const bool gruneisen = model.eos.kind == EosKind::mie_gruneisen;
-    const double tc = critical_temperature_at(model.critical_temperature, elems.volume0[e] / elems.volume[e],
-                                              gruneisen ? model.eos.gamma0 : 0.0, model.eos.a);
+    const double tc =
+        critical_temperature_at(model.critical_temperature, eta, gruneisen ? model.eos.gamma0 : 0.0, model.eos.a);
     if (const auto mode = failure_criterion(damage, elems.temperature[e], tc))
       failed.add(e, *mode, ConversionCause::failure_criterion);
   }
