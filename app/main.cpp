@@ -90,7 +90,8 @@ void print_summary(const hvi::RunResult& r) {
               r.momentum_error, 100 * r.hourglass_fraction);
   std::printf("wall time         %.3f s (%.4g us per element per cycle)\n", r.wall_s, r.us_per_element_cycle);
   const hvi::Measurements& m = r.measurements;
-  std::printf("residual velocity %s (leading material: %s)\n", format_value(m.residual_velocity_pct, " %").c_str(),
+  std::printf("residual velocity %s (centre of mass: %s, leading material: %s)\n",
+              format_value(m.residual_velocity_pct, " %").c_str(), format_value(m.com_velocity_pct, " %").c_str(),
               format_value(m.front_velocity_pct, " %").c_str());
   std::printf("hole diameter     %s\n", format_value(m.hole_diameter_mm, " mm").c_str());
   std::printf("cloud diameter    %s\n", format_value(m.cloud_diameter_mm, " mm").c_str());

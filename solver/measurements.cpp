@@ -46,23 +46,39 @@ Measurements measure(const Scene& scene, const State& s) {
     const PartSpec& p = scene.parts[projectile];
     const double speed = std::hypot(p.velocity_r, p.velocity_z);
     const double direction = p.velocity_z < 0 ? -1.0 : 1.0;
-    // Residual velocity: axial velocity of the centre of mass of all projectile material (nodes of
-    // remaining elements and particles, true ring masses), % of the impact speed, positive along
-    // the impact direction (SPEC §4).
-    double mass = 0, momentum = 0;
+    // Centre-of-mass velocity and the residual velocity of SPEC §4 (docs/measurements.md): all
+    // projectile material — nodes of remaining elements and particles, true ring masses — as
+    // (distance along the impact direction, mass, axial velocity); the residual is the
+    // mass-weighted mean velocity of the leading half of the mass, the item that straddles the
+    // half counted with the share of its mass that falls inside it.
+    struct Piece {
+      double advance, mass, vz;
+    };
+    std::vector<Piece> pieces;
+    double mass = 0, momentum = 0, particle_mass = 0;
     for (int n = 0; n < nodes.size(); ++n)
-      if (nodes.part[n] == projectile) {
-        mass += nodes.mass[n];
-        momentum += nodes.mass[n] * nodes.vz[n];
-      }
-    double particle_mass = 0;
+      if (nodes.part[n] == projectile) pieces.push_back({direction * nodes.z[n], nodes.mass[n], nodes.vz[n]});
     for (int i = 0; i < particles.size(); ++i)
       if (particles.part[i] == projectile) {
-        mass += particles.mass[i];
-        momentum += particles.mass[i] * particles.vz[i];
+        pieces.push_back({direction * particles.z[i], particles.mass[i], particles.vz[i]});
         particle_mass += particles.mass[i];
       }
-    if (mass > 0 && speed > 0) m.residual_velocity_pct = 100.0 * direction * (momentum / mass) / speed;
+    for (const Piece& q : pieces) {
+      mass += q.mass;
+      momentum += q.mass * q.vz;
+    }
+    if (mass > 0 && speed > 0) {
+      m.com_velocity_pct = 100.0 * direction * (momentum / mass) / speed;
+      std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.advance > b.advance; });
+      double lead_mass = 0, lead_momentum = 0;
+      for (const Piece& q : pieces) {
+        const double share = std::min(q.mass, 0.5 * mass - lead_mass);
+        if (share <= 0.0) break;
+        lead_mass += share;
+        lead_momentum += share * q.vz;
+      }
+      m.residual_velocity_pct = 100.0 * direction * (lead_momentum / lead_mass) / speed;
+    }
 
     // Converted mass: % of the projectile's mass that became particles by a failure criterion or
     // by folding, and % of that which failed by temperature.

@@ -46,7 +46,14 @@ struct HistorySample {
 };
 
 struct Measurements {
-  std::optional<double> residual_velocity_pct;  // projectile centre-of-mass axial velocity, % of impact
+  // SPEC §4 as amended (issue 13): what the experiment measured, "the average velocity of the
+  // centre disc in the debris cloud, where the majority of the projectile mass is located" — the
+  // mass-weighted mean axial velocity of the leading half of the projectile's mass (all its
+  // material, ordered by axial position from the front), % of impact.
+  std::optional<double> residual_velocity_pct;
+  // Axial velocity of the centre of mass of all projectile material, % of impact: what the
+  // published simulations reported, compared with them.
+  std::optional<double> com_velocity_pct;
   // Mean axial velocity of the leading projectile material (the particles ahead of the cloud
   // front that 98% of the projectile particle mass lies behind), % of impact: what a radiograph
   // sees move at the front of the projectile's debris. Not the SPEC §4 residual (docs/measurements.md).

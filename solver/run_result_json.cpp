@@ -36,6 +36,7 @@ json to_json(const std::optional<OutcomeEvidence>& evidence) {
 
 json to_json(const Measurements& m) {
   return {{"residual_velocity_pct", measured(m.residual_velocity_pct)},
+          {"com_velocity_pct", measured(m.com_velocity_pct)},
           {"front_velocity_pct", measured(m.front_velocity_pct)},
           {"hole_diameter_mm", measured(m.hole_diameter_mm)},
           {"cloud_diameter_mm", measured(m.cloud_diameter_mm)},

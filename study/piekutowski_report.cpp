@@ -20,8 +20,8 @@ std::string pass_text(const std::optional<bool>& pass) { return !pass ? "n/a" : 
 std::string yes_no(const std::optional<bool>& b) { return !b ? "n/a" : *b ? "yes" : "no"; }
 
 // Where the projectile's axial momentum went (RunResult::momentum_budget): its loss, % of the
-// impact momentum, in all and by the kind of contact that took it. The residual velocity is
-// 100 minus the loss, so this is the residual-velocity error taken apart.
+// impact momentum, in all and by the kind of contact that took it. The centre-of-mass velocity
+// (com_velocity_pct) is 100 minus the loss, so this takes it apart.
 struct MomentumLoss {
   std::optional<double> total, solid_contact, particle_face, particle_particle;
 };
@@ -42,7 +42,7 @@ MomentumLoss projectile_momentum_loss(const SeriesShot& shot) {
 }
 
 // The leading projectile material's velocity (Measurements::front_velocity_pct) beside the
-// experiment's residual: shown, never judged (the target is on the SPEC §4 centre of mass).
+// experiment's residual: shown, never judged (the target is on SPEC §4's centre-disc velocity).
 std::optional<double> front_velocity(const SeriesShot& shot) {
   return shot.run.result.status == RunStatus::ok ? shot.run.result.measurements.front_velocity_pct : std::nullopt;
 }
@@ -82,8 +82,11 @@ json tally_json(const Tally& t, double tolerance, const char* unit) {
 
 Table results_table(const std::vector<SeriesShot>& shots, const std::vector<ShotVerdict>& verdicts) {
   Table t;
-  t.header = {"shot",  "t/D",      "V km/s", "resid %", "exp",    "lin",      "nonlin", "err pp", "hole mm", "exp",
-              "err %", "cloud mm", "exp",    "err %",   "conv %", "conv T %", "E err",  "status", "wall s"};
+  // resid: SPEC §4's centre-disc velocity, judged against the experiment; com: the centre of
+  // mass, beside the published LS-DYNA models' (lin, nonlin), which reported that.
+  t.header = {"shot",  "t/D",     "V km/s", "resid %",  "exp",    "err pp", "com %",  "lin",
+              "nonlin", "hole mm", "exp",   "err %",    "cloud mm", "exp",  "err %",  "conv %",
+              "conv T %", "E err", "status", "wall s"};
   for (std::size_t i = 0; i < shots.size(); ++i) {
     const SeriesShot& s = shots[i];
     const ShotVerdict& v = verdicts[i];
@@ -91,8 +94,9 @@ Table results_table(const std::vector<SeriesShot>& shots, const std::vector<Shot
     const bool ok = s.run.result.status == RunStatus::ok;
     t.rows.push_back({s.run.id, format("%.3f", s.t_over_d), format("%.2f", s.velocity_km_s),
                       format("%.1f", v.residual.ours), format("%.1f", v.residual.ref.exp),
+                      format("%+.1f", v.residual.error), format("%.1f", ok ? m.com_velocity_pct : std::nullopt),
                       format("%.1f", v.residual.ref.lin), format("%.1f", v.residual.ref.nonlin),
-                      format("%+.1f", v.residual.error), format("%.1f", v.hole.ours), format("%.1f", v.hole.ref.exp),
+                      format("%.1f", v.hole.ours), format("%.1f", v.hole.ref.exp),
                       format("%+.0f", v.hole.error), format("%.1f", v.cloud.ours), format("%.0f", v.cloud.ref.exp),
                       format("%+.0f", v.cloud.error), format("%.1f", ok ? m.converted_pct : std::nullopt),
                       format("%.1f", ok ? m.converted_by_temperature_pct : std::nullopt),
@@ -104,15 +108,19 @@ Table results_table(const std::vector<SeriesShot>& shots, const std::vector<Shot
 
 Table momentum_table(const std::vector<SeriesShot>& shots, const std::vector<ShotVerdict>& verdicts) {
   Table t;
-  t.header = {"shot",          "t/D",           "resid %",           "exp",     "loss %",
-              "solid contact", "particle-face", "particle-particle", "front %", "front - exp pp"};
+  t.header = {"shot",          "t/D",           "com %",             "loss %",  "solid contact",
+              "particle-face", "particle-particle", "resid %",         "exp",     "front %", "front - exp pp"};
   for (std::size_t i = 0; i < shots.size(); ++i) {
     const MomentumLoss loss = projectile_momentum_loss(shots[i]);
     const ShotVerdict& v = verdicts[i];
-    t.rows.push_back({shots[i].run.id, format("%.3f", shots[i].t_over_d), format("%.1f", v.residual.ours),
-                      format("%.1f", v.residual.ref.exp), format("%.1f", loss.total),
-                      format("%.1f", loss.solid_contact), format("%.1f", loss.particle_face),
-                      format("%.1f", loss.particle_particle), format("%.1f", front_velocity(shots[i])),
+    const RunResult& r = shots[i].run.result;
+    const std::optional<double> com =
+        r.status == RunStatus::ok ? r.measurements.com_velocity_pct : std::optional<double>();
+    t.rows.push_back({shots[i].run.id, format("%.3f", shots[i].t_over_d), format("%.1f", com),
+                      format("%.1f", loss.total), format("%.1f", loss.solid_contact),
+                      format("%.1f", loss.particle_face), format("%.1f", loss.particle_particle),
+                      format("%.1f", v.residual.ours), format("%.1f", v.residual.ref.exp),
+                      format("%.1f", front_velocity(shots[i])),
                       format("%+.1f", front_error_pp(shots[i], v))});
   }
   return t;
@@ -191,6 +199,9 @@ json validation_json(const SeriesSetting& setting, const std::vector<SeriesShot>
                                            {"solid_contact", value_or_null(loss.solid_contact)},
                                            {"particle_face", value_or_null(loss.particle_face)},
                                            {"particle_particle", value_or_null(loss.particle_particle)}};
+    row["com_velocity_pct"] = {{"ours", value_or_null(ok ? r.measurements.com_velocity_pct : std::nullopt)},
+                               {"lsdyna_lin", value_or_null(verdicts[i].residual.ref.lin)},
+                               {"lsdyna_nonlin", value_or_null(verdicts[i].residual.ref.nonlin)}};
     row["front_velocity_pct"] = {{"ours", value_or_null(front_velocity(shot))},
                                  {"minus_exp_residual_pp", value_or_null(front_error_pp(shot, verdicts[i]))}};
     row["converted_pct"] = value_or_null(ok ? r.measurements.converted_pct : std::nullopt);

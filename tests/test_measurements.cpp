@@ -11,7 +11,7 @@
 
 using namespace hvi;
 
-TEST(Measurements, ResidualIsTheCentreOfMassAndFrontVelocityTheLeadingMaterial) {
+TEST(Measurements, ResidualIsTheLeadingHalfComTheCentreOfMassFrontTheLeadingMaterial) {
   const Scene scene =
       load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/piekutowski/4-1360.json",
                  {"mesh.size_mm=1", "time.snapshots_us=[]", "output.hdf5=false", "output.pictures=false"});
@@ -42,8 +42,10 @@ TEST(Measurements, ResidualIsTheCentreOfMassAndFrontVelocityTheLeadingMaterial) 
   ASSERT_GE(f, 0.05);
   ASSERT_LT(f, 0.5);
   const Measurements m = measure(sim.scene(), sim.state());
-  ASSERT_TRUE(m.residual_velocity_pct && m.front_velocity_pct);
-  EXPECT_NEAR(*m.residual_velocity_pct, 100.0 * f + 50.0 * (1.0 - f), 1e-9);  // centre of mass
+  ASSERT_TRUE(m.residual_velocity_pct && m.com_velocity_pct && m.front_velocity_pct);
+  EXPECT_NEAR(*m.com_velocity_pct, 100.0 * f + 50.0 * (1.0 - f), 1e-9);  // centre of mass
+  // SPEC §4: the leading half of the mass, the group f at the impact speed and 0.5 - f of the rest.
+  EXPECT_NEAR(*m.residual_velocity_pct, (100.0 * f + 50.0 * (0.5 - f)) / 0.5, 1e-9);
   EXPECT_NEAR(*m.front_velocity_pct, 100.0, 1e-9);  // the leading group only
   EXPECT_NEAR(*m.converted_pct, 100.0, 1e-9);
 }

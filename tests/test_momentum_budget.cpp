@@ -53,6 +53,6 @@ TEST(MomentumBudget, ContactImpulsesAccountForEveryPartsChange) {
   EXPECT_LT(std::abs(p.particle_face + t.particle_face), 1e-12 * scale);
   EXPECT_LT(std::abs(p.particle_particle + t.particle_particle), 1e-12 * scale);
   // The residual velocity is the same figure seen from the projectile's centre of mass.
-  ASSERT_TRUE(r.measurements.residual_velocity_pct.has_value());
-  EXPECT_NEAR(*r.measurements.residual_velocity_pct, 100.0 * p.final / p.initial, 1e-9);
+  ASSERT_TRUE(r.measurements.com_velocity_pct.has_value());
+  EXPECT_NEAR(*r.measurements.com_velocity_pct, 100.0 * p.final / p.initial, 1e-9);
 }
