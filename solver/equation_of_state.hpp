@@ -2,6 +2,7 @@
 // Equations of state (SPEC §1), pressure positive in compression. Both are linear in the internal
 // energy, P = A(mu) + B(mu) E_v with E_v the internal energy per unit initial volume, which lets the
 // energy equation be closed without iteration (NUMERICS.md "Strength and EOS updates").
+#include <algorithm>
 #include <cmath>
 
 #include "material.hpp"
@@ -17,6 +18,8 @@ struct EosModel {
   double s = 0, gamma0 = 0, a = 0;
   // Spall strength (Pa): the tension the material sustains, p >= -tension_limit (0: unlimited).
   double tension_limit = 0;
+  // Fractured material (SPH debris, issue 13): no tension at all, p >= 0.
+  bool no_tension = false;
 
   static EosModel from(const Material& m, EosKind kind) {
     EosModel e;
@@ -74,6 +77,16 @@ inline double eos_gruneisen(const EosModel& eos, double mu) {
   return eos.kind == EosKind::mie_gruneisen ? (eos.gamma0 + eos.a * mu) / (1.0 + mu) : 0.0;
 }
 
+// The compression mu at which the pressure vanishes for the internal energy E_v (per initial
+// volume) on the expansion branch (mu <= 0): rho0 c0^2 mu + (Gamma0 + a mu) E_v = 0 for
+// Mie–Grüneisen, mu = 0 for the linear EOS. Fractured material (no tension) expanded past it
+// opens voids instead of thinning: its solid stays at this density (sph_axisymmetric.cpp).
+inline double zero_pressure_compression(const EosModel& eos, double energy_per_initial_volume) {
+  if (eos.kind == EosKind::linear) return 0.0;
+  const double e = std::max(energy_per_initial_volume, 0.0);
+  return -eos.gamma0 * e / (eos.rho0_c0_sq + eos.a * e);
+}
+
 // Energy-consistent pressure update over one step (trapezoidal p dV work):
 //   E_new = E* - p_new dV / 2,  p_new = A + B E_new / V0   =>   p_new = (A + B E*/V0) / (1 + B dV / (2 V0))
 // The tension is cut off at the spall strength, p_new >= -tension_limit (issue 12): past it the
@@ -90,6 +103,7 @@ inline PressureUpdate update_pressure(const EosModel& eos, double mu, double E_s
   const EosCoefficients c = eos_coefficients(eos, mu);
   double p = (c.A + c.B * E_star / V0) / (1.0 + c.B * dV / (2.0 * V0));
   if (eos.tension_limit > 0.0 && p < -eos.tension_limit) p = -eos.tension_limit;
+  if (eos.no_tension && p < 0.0) p = 0.0;
   return {p, E_star - 0.5 * p * dV};
 }
 

@@ -39,7 +39,8 @@ void advance_nodes(State& s, double dt) {
 
 void advance_particles(State& s, double dt, ParticleBodyForces body) {
   // Particles move ballistically between contacts (leapfrog, like the nodes). A ring that reaches
-  // the axis passes through it as its mirror image: r -> -r, v_r -> -v_r.
+  // the axis passes through it as its mirror image: r -> -r, v_r -> -v_r (an SPH ring, at its
+  // own smallest radius: ParticleBodyForces::axis_radius).
   double ke = 0, pz = 0, wc = 0;
   ParticleStore& P = s.particles;
   for (int i = 0; i < P.size(); ++i) {
@@ -51,8 +52,9 @@ void advance_particles(State& s, double dt, ParticleBodyForces body) {
     P.vz[i] = vz;
     P.r[i] += dt * vr;
     P.z[i] += dt * vz;
-    if (P.r[i] < 0.0) {
-      P.r[i] = -P.r[i];
+    const double r_axis = body.axis_radius ? body.axis_radius[i] : 0.0;
+    if (P.r[i] < r_axis) {
+      P.r[i] = 2.0 * r_axis - P.r[i];
       P.vr[i] = -P.vr[i];
     }
     ke += P.mass[i] * (vr * vr + vz * vz);

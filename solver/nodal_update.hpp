@@ -14,6 +14,9 @@ void advance_nodes(State& s, double dt);
 struct ParticleBodyForces {
   const double* fr = nullptr;
   const double* fz = nullptr;
+  // Per particle, the smallest radius its ring can have (SPH: sph_axis_radius); a ring that
+  // comes closer to the axis is reflected there. Null: the axis itself (r = 0).
+  const double* axis_radius = nullptr;
 };
 void advance_particles(State& s, double dt, ParticleBodyForces body = {});
 

@@ -109,7 +109,7 @@ bool Simulation::step() {
     // their material update follows on the new geometry (sph_coupling.hpp).
     if (std::string error = sph_->calc_sph_forces(s, dt); !error.empty()) return stop(error);
     advance_nodes(s, dt);
-    advance_particles(s, dt, {sph_->force_r(), sph_->force_z()});
+    advance_particles(s, dt, {sph_->force_r(), sph_->force_z(), sph_->axis_radius()});
     if (std::string error = sph_->update_sph_particles(s, dt); !error.empty()) return stop(error);
   } else {
     advance_nodes(s, dt);

@@ -84,6 +84,7 @@ double initialise_sph(SphParticleStore& P, const std::vector<PartModel>& models,
     P.h[i] = smoothing_length(params, P.mass[i], P.density[i], P.r[i]);
     const double mu = P.density[i] / m.density0 - 1.0, v0 = P.mass[i] / m.density0;
     P.pressure[i] = eos_pressure(m.eos, mu, P.energy[i] / v0);
+    if (m.eos.no_tension && P.pressure[i] < 0.0) P.pressure[i] = 0.0;
     const double k = eos_bulk_stiffness(m.eos, mu, P.energy[i] / v0, P.pressure[i]);
     P.sound_speed[i] = sound_speed(m, k, P.density[i]);
     const double speed = std::hypot(P.vr[i], P.vz[i]);
@@ -259,7 +260,17 @@ SphStep update_sph_material(SphParticleStore& P, const std::vector<PartModel>& m
     d.trace = d.d_rr + d.d_zz + d.d_tt;
     // Continuity, time-centred: rho^{n+1} = rho^n (1 - tr D dt/2) / (1 + tr D dt/2).
     const double rho_old = P.density[i];
-    const double rho = rho_old * (1.0 - 0.5 * d.trace * dt) / (1.0 + 0.5 * d.trace * dt);
+    double rho = rho_old * (1.0 - 0.5 * d.trace * dt) / (1.0 + 0.5 * d.trace * dt);
+    if (model.eos.no_tension) {
+      // Fractured material pulled apart opens voids between its fragments instead of thinning:
+      // the particle's solid does not expand past the density at which its pressure vanishes
+      // (equation_of_state.hpp zero_pressure_compression), so a separating debris cloud keeps
+      // the smoothing lengths of solid fragments instead of growing them without bound
+      // (docs/solver.md "SPH debris"); one already below it (converted expanded) is held there.
+      const double v0 = P.mass[i] / model.density0;
+      const double floor = model.density0 * (1.0 + zero_pressure_compression(model.eos, P.energy[i] / v0));
+      rho = std::max(rho, std::min(rho_old, floor));
+    }
     const double v_old = P.mass[i] / rho_old, v_new = P.mass[i] / rho, v0 = P.mass[i] / model.density0;
     const double dv = v_new - v_old, mu = rho / model.density0 - 1.0;
     if (!(rho > 0.0) || mu > model.eos.max_compression()) {
@@ -319,6 +330,11 @@ SphStep advance_sph(SphParticleStore& P, const std::vector<PartModel>& models, c
   for (int i = 0; i < n; ++i) {  // x^{n+1} = x^n + dt v^{n+1/2}
     P.r[i] += dt * P.vr[i];
     P.z[i] += dt * P.vz[i];
+    const double r_axis = sph_axis_radius(P.mass[i], P.density[i]);  // reflected at its own axis
+    if (P.r[i] < r_axis) {
+      P.r[i] = 2.0 * r_axis - P.r[i];
+      P.vr[i] = -P.vr[i];
+    }
     if (!(P.r[i] > 0.0)) {
       out.error = "SPH particle " + std::to_string(i) + " crossed the axis";
       return out;

@@ -23,6 +23,7 @@
 // LLNL/spheral's src/SPH/SolidSPHRZ.cc was read for the structure of the RZ derivatives (it uses
 // the non-conservative "naive" area-mass form; nothing copied). docs/solver.md "SPH particles"
 // gives the equations in full, the axis correction and the measured figures.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,13 @@ struct SphParams {
   // The axis correction (sph_axisymmetric.cpp, docs/solver.md); off only to measure what it does.
   bool axis_correction = true;
 };
+
+// The smallest radius a ring particle of mass m per radian and density rho can have: its
+// centroid cannot come closer to the axis than half its own section's size, r >= sqrt(A)/2 with
+// A = m / (rho r) the section, i.e. r^3 >= m / (4 rho). For the particle of an element of size h
+// on the axis (centroid h/2, section h^2) this is h/2: the element's own place. Without it a ring
+// near r = 0 has an unbounded section, smoothing length and hoop rate v_r / r (docs/solver.md).
+inline double sph_axis_radius(double mass, double density) { return std::cbrt(0.25 * mass / density); }
 
 // Buffers of one step, kept between steps so the loops do not allocate once the sizes settle.
 struct SphWorkspace {

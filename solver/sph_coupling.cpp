@@ -4,6 +4,29 @@
 
 namespace hvi {
 
+namespace {
+
+// The material model of SPH debris (issue 13): every particle is an element that failed (by the
+// Cockcroft–Latham or temperature criterion, or a distortion safeguard), so it is fractured
+// material — it keeps its pressure in compression and carries neither tension nor shear (Benz &
+// Asphaug, Icarus 107, 98, 1994: fully damaged material has no deviatoric stress and p >= 0). The
+// EOS is cut at zero tension (EosModel::no_tension), the strength is gone (elastic with G = 0,
+// so the deviator stays at the zero it starts from), and the sound speed is the bulk one.
+std::vector<PartModel> fractured_debris_models(std::vector<PartModel> models) {
+  for (PartModel& m : models) {
+    m.eos.no_tension = true;
+    m.strength.kind = StrengthKind::elastic;
+    m.strength.shear_modulus = 0.0;
+    m.shear_modulus = 0.0;
+  }
+  return models;
+}
+
+}  // namespace
+
+SphCoupling::SphCoupling(const std::vector<PartModel>& models, SphParams params)
+    : models_(fractured_debris_models(models)), params_(params) {}
+
 void SphCoupling::copy_kinematics(State& s) const {
   const ParticleStore& P = s.particles;
   SphParticleStore& S = s.sph;
@@ -20,6 +43,8 @@ std::string SphCoupling::calc_sph_forces(State& s, double dt) {
   fr_.assign(n, 0.0);
   fz_.assign(n, 0.0);
   if (n == 0) return {};
+  axis_radius_.resize(n);
+  for (int i = 0; i < n; ++i) axis_radius_[i] = sph_axis_radius(S.mass[i], S.density[i]);
   copy_kinematics(s);
   if (std::string error = calc_sph_accelerations(S, params_, work_); !error.empty()) return error;
   std::vector<double> axial_by_part(s.parts.size(), 0.0);
@@ -56,6 +81,10 @@ std::string SphCoupling::update_sph_particles(State& s, double dt) {
 void SphCoupling::add_sph_particles(State& s, int first) {
   if (s.sph.size() == first) return;
   copy_kinematics(s);
+  // Fractured: the element's deviatoric stress is released at conversion (its internal energy,
+  // a scalar, is kept whole, so the ledger does not change), and a tension it held is gone.
+  SphParticleStore& S = s.sph;
+  for (int i = first; i < S.size(); ++i) S.s_rr[i] = S.s_zz[i] = S.s_tt[i] = S.s_rz[i] = 0.0;
   const double dt_new = initialise_sph(s.sph, models_, params_, work_, first);
   dt_limit_ = std::min(dt_limit_, dt_new);
 }

@@ -30,14 +30,15 @@ namespace hvi {
 
 class SphCoupling {
  public:
-  explicit SphCoupling(const std::vector<PartModel>& models, SphParams params = {})
-      : models_(models), params_(params) {}
+  explicit SphCoupling(const std::vector<PartModel>& models, SphParams params = {});
 
   // The SPH forces on every particle at x^n (per radian), and their axial share by part as
   // particle–particle impulse over dt (the momentum budget). Returns an error, or empty.
   std::string calc_sph_forces(State& s, double dt);
   const double* force_r() const { return fr_.data(); }
   const double* force_z() const { return fz_.data(); }
+  // Each SPH ring's smallest radius (sph_axis_radius), where the drift reflects it.
+  const double* axis_radius() const { return axis_radius_.data(); }
 
   // After advance_particles moved the particles to x^{n+1} with v^{n+1/2}: the material update.
   // Sets the ledger's particle_energy to the SPH particles' internal energy (the mean of n and
@@ -58,7 +59,7 @@ class SphCoupling {
   std::vector<PartModel> models_;
   SphParams params_;
   SphWorkspace work_;
-  std::vector<double> fr_, fz_;
+  std::vector<double> fr_, fz_, axis_radius_;
   double dt_limit_ = std::numeric_limits<double>::infinity();
 };
 
