@@ -84,32 +84,41 @@ Table results_table(const std::vector<SeriesShot>& shots, const std::vector<Shot
   Table t;
   // resid: SPEC §4's centre-disc velocity, judged against the experiment; com: the centre of
   // mass, beside the published LS-DYNA models' (lin, nonlin), which reported that.
-  t.header = {"shot",  "t/D",     "V km/s", "resid %",  "exp",    "err pp", "com %",  "lin",
-              "nonlin", "hole mm", "exp",   "err %",    "cloud mm", "exp",  "err %",  "conv %",
-              "conv T %", "E err", "status", "wall s"};
+  t.header = {"shot", "t/D",   "V km/s",   "resid %", "exp",   "err pp", "com %",    "lin",   "nonlin", "hole mm",
+              "exp",  "err %", "cloud mm", "exp",     "err %", "conv %", "conv T %", "E err", "status", "wall s"};
   for (std::size_t i = 0; i < shots.size(); ++i) {
     const SeriesShot& s = shots[i];
     const ShotVerdict& v = verdicts[i];
     const Measurements& m = s.run.result.measurements;
     const bool ok = s.run.result.status == RunStatus::ok;
-    t.rows.push_back({s.run.id, format("%.3f", s.t_over_d), format("%.2f", s.velocity_km_s),
-                      format("%.1f", v.residual.ours), format("%.1f", v.residual.ref.exp),
-                      format("%+.1f", v.residual.error), format("%.1f", ok ? m.com_velocity_pct : std::nullopt),
-                      format("%.1f", v.residual.ref.lin), format("%.1f", v.residual.ref.nonlin),
-                      format("%.1f", v.hole.ours), format("%.1f", v.hole.ref.exp),
-                      format("%+.0f", v.hole.error), format("%.1f", v.cloud.ours), format("%.0f", v.cloud.ref.exp),
-                      format("%+.0f", v.cloud.error), format("%.1f", ok ? m.converted_pct : std::nullopt),
+    t.rows.push_back({s.run.id,
+                      format("%.3f", s.t_over_d),
+                      format("%.2f", s.velocity_km_s),
+                      format("%.1f", v.residual.ours),
+                      format("%.1f", v.residual.ref.exp),
+                      format("%+.1f", v.residual.error),
+                      format("%.1f", ok ? m.com_velocity_pct : std::nullopt),
+                      format("%.1f", v.residual.ref.lin),
+                      format("%.1f", v.residual.ref.nonlin),
+                      format("%.1f", v.hole.ours),
+                      format("%.1f", v.hole.ref.exp),
+                      format("%+.0f", v.hole.error),
+                      format("%.1f", v.cloud.ours),
+                      format("%.0f", v.cloud.ref.exp),
+                      format("%+.0f", v.cloud.error),
+                      format("%.1f", ok ? m.converted_pct : std::nullopt),
                       format("%.1f", ok ? m.converted_by_temperature_pct : std::nullopt),
                       format("%.1e", std::optional<double>(s.run.result.energy_error)),
-                      std::string(to_string(s.run.result.status)), format("%.1f", s.run.wall_s)});
+                      std::string(to_string(s.run.result.status)),
+                      format("%.1f", s.run.wall_s)});
   }
   return t;
 }
 
 Table momentum_table(const std::vector<SeriesShot>& shots, const std::vector<ShotVerdict>& verdicts) {
   Table t;
-  t.header = {"shot",          "t/D",           "com %",             "loss %",  "solid contact",
-              "particle-face", "particle-particle", "resid %",         "exp",     "front %", "front - exp pp"};
+  t.header = {"shot",    "t/D", "com %",   "loss %",        "solid contact", "particle-face", "particle-particle",
+              "resid %", "exp", "front %", "front - exp pp"};
   for (std::size_t i = 0; i < shots.size(); ++i) {
     const MomentumLoss loss = projectile_momentum_loss(shots[i]);
     const ShotVerdict& v = verdicts[i];
@@ -120,8 +129,7 @@ Table momentum_table(const std::vector<SeriesShot>& shots, const std::vector<Sho
                       format("%.1f", loss.total), format("%.1f", loss.solid_contact),
                       format("%.1f", loss.particle_face), format("%.1f", loss.particle_particle),
                       format("%.1f", v.residual.ours), format("%.1f", v.residual.ref.exp),
-                      format("%.1f", front_velocity(shots[i])),
-                      format("%+.1f", front_error_pp(shots[i], v))});
+                      format("%.1f", front_velocity(shots[i])), format("%+.1f", front_error_pp(shots[i], v))});
   }
   return t;
 }
