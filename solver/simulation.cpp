@@ -60,6 +60,12 @@ void Simulation::begin() {
     pz += s.nodes.mass[n] * s.nodes.vz[n];
     s.parts[s.nodes.part[n]].impulse.initial += s.nodes.mass[n] * s.nodes.vz[n];
   }
+  const ParticleStore& P = s.particles;  // elements converted before the run began (tests)
+  for (int i = 0; i < P.size(); ++i) {
+    ke += P.mass[i] * (P.vr[i] * P.vr[i] + P.vz[i] * P.vz[i]);
+    pz += P.mass[i] * P.vz[i];
+    s.parts[P.part[i]].impulse.initial += P.mass[i] * P.vz[i];
+  }
   s.tally.kinetic = 0.5 * ke;
   s.tally.momentum_z = pz;
   result_.initial_energy = energy_ledger(s);
@@ -70,6 +76,10 @@ void Simulation::begin() {
   const double dt_elements = initial_element_time_step(s, element_update_.viscosity);
   dt_ = std::min(time_step_.cfl_safety * dt_elements,
                  s.solid_contact->time_step_limit(s.nodes, scene_.solver.contact_closing_fraction));
+  if (sph_) {  // elements converted before the run began (tests): SPH particles from the start
+    sph_->add_sph_particles(s);
+    dt_ = std::min(dt_, sph_->time_step_limit());
+  }
   dt_first_ = min_dt_ = dt_;
   s.dormant.init(scene_.solver.dormant_parts, s.nodes, static_cast<int>(scene_.parts.size()));
   wake_dormant_parts();  // a part already within reach (the target under a projectile 0.05 mm away)
@@ -121,9 +131,8 @@ bool Simulation::step() {
   const ElementUpdate update = update_elems(s, element_update_, dt, failed_);
   if (!update.ok()) return stop(update.error);
   if (element_update_.failure) failure_check_.run(s, failed_);
-  const int particles_before = s.particles.size();
   convert_failed_elements(s, conversion_, failed_);
-  if (sph_) sph_->add_sph_particles(s, particles_before);
+  if (sph_) sph_->add_sph_particles(s);
 
   StepConstraints constraints{update.dt_min,
                               s.solid_contact->time_step_limit(s.nodes, scene_.solver.contact_closing_fraction),

@@ -78,8 +78,10 @@ std::string SphCoupling::update_sph_particles(State& s, double dt) {
   return {};
 }
 
-void SphCoupling::add_sph_particles(State& s, int first) {
+void SphCoupling::add_sph_particles(State& s) {
+  const int first = initialised_;
   if (s.sph.size() == first) return;
+  initialised_ = s.sph.size();
   copy_kinematics(s);
   // Fractured: the element's deviatoric stress is released at conversion (its internal energy,
   // a scalar, is kept whole, so the ledger does not change), and a tension it held is gone.

@@ -46,9 +46,10 @@ class SphCoupling {
   // and returns an error, or empty.
   std::string update_sph_particles(State& s, double dt);
 
-  // Particles from `first` on were just made by conversion: their smoothing length, pressure,
-  // sound speed, and the stable step they allow.
-  void add_sph_particles(State& s, int first);
+  // Particles made by conversion since the last call (or before the run began: a scene that
+  // starts with converted elements): their smoothing length, pressure, sound speed, and the
+  // stable step they allow.
+  void add_sph_particles(State& s);
 
   // The SPH particles' stable step for the next cycle (infinite while there are none).
   double time_step_limit() const { return dt_limit_; }
@@ -61,6 +62,7 @@ class SphCoupling {
   SphWorkspace work_;
   std::vector<double> fr_, fz_, axis_radius_;
   double dt_limit_ = std::numeric_limits<double>::infinity();
+  int initialised_ = 0;  // SPH particles [0, initialised_) have their smoothing length and state
 };
 
 }  // namespace hvi

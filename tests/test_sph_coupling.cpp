@@ -12,6 +12,7 @@
 
 #include "scene_io.hpp"
 #include "simulation.hpp"
+#include "test_support.hpp"
 
 using namespace hvi;
 
@@ -128,4 +129,66 @@ TEST(SphCoupling, DesIsTheDefaultBitForBit) {
   EXPECT_EQ(absent.final_state.nodes.vz, des.final_state.nodes.vz);
   EXPECT_EQ(absent.final_state.particles.z, des.final_state.particles.z);
   EXPECT_EQ(absent.final_state.particles.vz, des.final_state.particles.vz);
+}
+
+namespace {
+
+// The plateau of a symmetric AA6061 flyer-plate shot at 2 km/s in a wide disc (r < 10 mm): the
+// mean pressure of the target elements at r < 4 mm between 1 and 3.5 mm deep at 0.75 us, behind
+// the shock (front at ~5 mm) and ahead of the releases from the flyer's rear face (back at the
+// interface at ~1.05 us) and from the discs' rim (at r = 4 mm after ~1 us). The flyer is SPH
+// particles: its elements are converted before the run.
+double sph_flyer_plateau_pressure(int& particles) {
+  Scene scene = test::blocks_scene("fem-sph-interface", 0.75);
+  auto flyer = test::block("flyer", 0, 10.0, 0.0, 4.0, 40, 32, EosKind::mie_gruneisen, StrengthKind::mjc);
+  flyer.velocity_z = -2000.0;
+  auto target = test::block("target", 0, 10.0, -8.0, -0.005, 40, 64, EosKind::mie_gruneisen, StrengthKind::mjc);
+  scene.parts = {flyer, target};
+  scene.solver.particle_kind = ParticleKind::sph;
+  Simulation sim(scene, {});
+  std::vector<int> flyer_elements;
+  for (int e = 0; e < sim.state().elems.size(); ++e)
+    if (sim.state().elems.part[e] == 0) flyer_elements.push_back(e);
+  convert_elements(sim.state(), ConversionParams::from(sim.scene().solver), flyer_elements);
+  const RunResult r = sim.run();
+  EXPECT_EQ(r.status, RunStatus::ok) << r.error;
+  EXPECT_LT(r.energy_error, 0.01);
+  EXPECT_LT(r.momentum_error, 1e-12);
+  particles = r.particles;
+  const ElementStore& e = sim.state().elems;
+  const NodeStore& n = sim.state().nodes;
+  double sum = 0;
+  int count = 0;
+  for (int k = 0; k < e.size(); ++k) {
+    if (e.part[k] != 1) continue;
+    double rc = 0, zc = 0;
+    for (int i : e.nodes[k]) {
+      rc += 0.25 * n.r[i];
+      zc += 0.25 * n.z[i];
+    }
+    if (rc > 4e-3 || zc < -3.5e-3 || zc > -1e-3) continue;
+    sum += e.pressure[k];
+    ++count;
+  }
+  EXPECT_GT(count, 50);
+  std::printf("energy error %.2e, momentum error %.2e, steps %ld\n", r.energy_error, r.momentum_error, r.steps);
+  return count > 0 ? sum / count : 0.0;
+}
+
+}  // namespace
+
+// A compression wave crossing the FEM/SPH interface (issue 13): the flyer is SPH particles, the
+// target elements; they meet only through the particle–face contact. With equal materials the
+// transmitted shock is the Hugoniot state at u_p = V/2, p_H = rho0 (c0 + s u_p) u_p = 17.93 GPa;
+// whatever the interface reflects is missing from it. Bound: 5% (the all-element flyer plate in a
+// confined column holds 3%, test_wave_verification; the SPH side here has no lateral confinement
+// and its own discretisation). Measured: 17.45 GPa, -2.7%.
+TEST(SphCoupling, ShockCrossesTheFemSphInterface) {
+  const double up = 1000.0, hugoniot = 2700.0 * (5240.0 + 1.40 * up) * up;
+  int particles = 0;
+  const double p = sph_flyer_plateau_pressure(particles);
+  std::printf("plateau behind the interface: %.3f GPa, Hugoniot %.3f GPa (%+.2f%%)\n", p / 1e9, hugoniot / 1e9,
+              100 * (p / hugoniot - 1));
+  EXPECT_EQ(particles, 40 * 32);  // no element of the target failed in the shocked state
+  EXPECT_NEAR(p, hugoniot, 0.05 * hugoniot);
 }
