@@ -78,6 +78,7 @@ void push_sph_state(SphParticleStore& sph, const ElementStore& elems, int e, dou
   sph.mass.push_back(elems.mass[e] * volume_fraction);
   sph.density.push_back(elems.mass[e] / elems.volume[e]);
   sph.h.push_back(0.0);  // from the area m / (rho r): initialise_sph
+  sph.section_radius.push_back(0.0);  // its radius at conversion: SphCoupling::add_sph_particles
   sph.pressure.push_back(elems.pressure[e]);
   sph.s_rr.push_back(elems.s_rr[e]);
   sph.s_zz.push_back(elems.s_zz[e]);

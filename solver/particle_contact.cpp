@@ -340,22 +340,27 @@ void ParticleContact::fit_radii(ParticleStore& P, const NodeStore& nodes, const 
   }
   new_faces_.clear();
   for (int i = 0; i < P.size(); ++i) {
+    // SPH debris (no particle–particle contact: its particles meet through their own pair
+    // forces) sets the nominal radius to half the particle's current spacing each step
+    // (SphCoupling), so a compressed particle's radius follows it down.
+    if (!params_.particle_pairs) P.radius[i] = std::min(P.radius[i], P.nominal_radius[i]);
     if (P.radius[i] >= P.nominal_radius[i] && !may_shrink_[i]) continue;
     double clearance = face_clearance(P, i, nodes, surfaces);
     const int ci = std::clamp(static_cast<int>((P.r[i] - p_r0_) / p_cell_), 0, p_nr_ - 1);
     const int cj = std::clamp(static_cast<int>((P.z[i] - p_z0_) / p_cell_), 0, p_nz_ - 1);
-    for (int nj = std::max(0, cj - 1); nj <= std::min(p_nz_ - 1, cj + 1); ++nj)
-      for (int ni = std::max(0, ci - 1); ni <= std::min(p_nr_ - 1, ci + 1); ++ni) {
-        const std::size_t nc = static_cast<std::size_t>(nj) * p_nr_ + ni;
-        for (int b = p_start_[nc]; b < p_start_[nc + 1]; ++b) {
-          const int j = p_items_[b];
-          if (j == i) continue;
-          const double d = std::hypot(P.r[j] - P.r[i], P.z[j] - P.z[i]);
-          // a neighbour still being fitted gets half the gap
-          const double other = P.radius[j] > 0.0 ? P.radius[j] : 0.5 * d;
-          clearance = std::min(clearance, d - other);
+    if (params_.particle_pairs)  // else (SPH) neighbours leave the contact radius alone: faces fit it
+      for (int nj = std::max(0, cj - 1); nj <= std::min(p_nz_ - 1, cj + 1); ++nj)
+        for (int ni = std::max(0, ci - 1); ni <= std::min(p_nr_ - 1, ci + 1); ++ni) {
+          const std::size_t nc = static_cast<std::size_t>(nj) * p_nr_ + ni;
+          for (int b = p_start_[nc]; b < p_start_[nc + 1]; ++b) {
+            const int j = p_items_[b];
+            if (j == i) continue;
+            const double d = std::hypot(P.r[j] - P.r[i], P.z[j] - P.z[i]);
+            // a neighbour still being fitted gets half the gap
+            const double other = P.radius[j] > 0.0 ? P.radius[j] : 0.5 * d;
+            clearance = std::min(clearance, d - other);
+          }
         }
-      }
     // Grow only into free space; a newborn particle starts at the space it has, and one beside a
     // face just exposed shrinks to the space it has now.
     const double grown = may_shrink_[i] ? std::max(clearance, 0.0) : std::max(P.radius[i], std::max(clearance, 0.0));

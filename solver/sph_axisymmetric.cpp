@@ -12,8 +12,10 @@ namespace hvi {
 
 namespace {
 
-double smoothing_length(const SphParams& params, double mass, double density, double r) {
-  return params.smoothing_factor * std::sqrt(mass / (density * r));
+// h = smoothing_factor sqrt(A), A = m / (rho r) the ring's section, counted at no larger a radius
+// than its section radius (SphParticleStore::section_radius).
+double smoothing_length(const SphParams& params, const SphParticleStore& P, int i, double density, double r) {
+  return params.smoothing_factor * std::sqrt(P.mass[i] / (density * std::min(r, P.section_radius[i])));
 }
 
 // The mirror points: the particles first (sign +1), then a ghost at -r (sign -1) of every particle
@@ -81,15 +83,14 @@ double initialise_sph(SphParticleStore& P, const std::vector<PartModel>& models,
   double dt = std::numeric_limits<double>::max();
   for (int i = first; i < n; ++i) {
     const PartModel& m = models[P.part[i]];
-    P.h[i] = smoothing_length(params, P.mass[i], P.density[i], P.r[i]);
+    if (!(P.section_radius[i] > 0.0)) P.section_radius[i] = std::numeric_limits<double>::infinity();  // intact
+    P.h[i] = smoothing_length(params, P, i, P.density[i], P.r[i]);
     const double mu = P.density[i] / m.density0 - 1.0, v0 = P.mass[i] / m.density0;
     P.pressure[i] = eos_pressure(m.eos, mu, P.energy[i] / v0);
     if (m.eos.no_tension && P.pressure[i] < 0.0) P.pressure[i] = 0.0;
     const double k = eos_bulk_stiffness(m.eos, mu, P.energy[i] / v0, P.pressure[i]);
     P.sound_speed[i] = sound_speed(m, k, P.density[i]);
-    const double speed = std::hypot(P.vr[i], P.vz[i]);
-    dt = std::min(
-        dt, params.courant * P.h[i] / (P.sound_speed[i] + speed + 1.2 * params.viscosity_linear * P.sound_speed[i]));
+    dt = std::min(dt, params.courant * P.h[i] / (std::max(params.viscosity_linear, 1.0) * P.sound_speed[i]));
   }
   work.max_mu.assign(n, 0.0);
   return dt;
@@ -97,7 +98,7 @@ double initialise_sph(SphParticleStore& P, const std::vector<PartModel>& models,
 
 std::string calc_sph_accelerations(SphParticleStore& P, const SphParams& params, SphWorkspace& w) {
   const int n = P.size();
-  for (int i = 0; i < n; ++i) P.h[i] = smoothing_length(params, P.mass[i], P.density[i], P.r[i]);
+  for (int i = 0; i < n; ++i) P.h[i] = smoothing_length(params, P, i, P.density[i], P.r[i]);
 
   // --- Forces at x^n from sigma^n (pair loop), with the viscosity of v^{n-1/2}. -----------------
   build_points(P, w, P.r.data(), P.z.data());
@@ -133,7 +134,7 @@ std::string calc_sph_accelerations(SphParticleStore& P, const SphParams& params,
     const int i = w.particle[a], j = w.particle[b];
     const bool b_real = b < n;
     const double dr = w.r[a] - w.r[b], dz = w.z[a] - w.z[b];
-    const double d = std::hypot(dr, dz);
+    const double d = std::sqrt(dr * dr + dz * dz);
     if (!(d > 0.0)) return "two SPH particles at the same place";
     const double ha = P.h[i], hb = P.h[j], h_mean = 0.5 * (ha + hb);
     const double g = symmetric_slope_over_distance(d, ha, hb);
@@ -145,7 +146,8 @@ std::string calc_sph_accelerations(SphParticleStore& P, const SphParams& params,
     double x_r = 0, x_z = 0;
     if (params.artificial_stress > 0.0) {
       const double ratio = sph_kernel_rz(d, h_mean) / sph_kernel_rz(h_mean / params.smoothing_factor, h_mean);
-      const double fn = std::pow(ratio, params.artificial_stress_exponent);
+      const double fn = params.artificial_stress_exponent == 4.0 ? (ratio * ratio) * (ratio * ratio)
+                                                                 : std::pow(ratio, params.artificial_stress_exponent);
       x_r = fn * ((w.art_rr[a] + w.art_rr[b]) * gr + (w.art_rz[a] + w.art_rz[b]) * gz);
       x_z = fn * ((w.art_rz[a] + w.art_rz[b]) * gr + (w.art_zz[a] + w.art_zz[b]) * gz);
     }
@@ -227,7 +229,7 @@ SphStep update_sph_material(SphParticleStore& P, const std::vector<PartModel>& m
     if (a >= n) continue;
     const int i = w.particle[a], j = w.particle[b];
     const double dr = w.r[a] - w.r[b], dz = w.z[a] - w.z[b];
-    const double d = std::hypot(dr, dz);
+    const double d = std::sqrt(dr * dr + dz * dz);
     const double g = symmetric_slope_over_distance(d, P.h[i], P.h[j]);
     const double gr = g * dr, gz = g * dz;
     const double ur = w.vr[a] - w.vr[b], uz = w.vz[a] - w.vz[b];
@@ -307,9 +309,9 @@ SphStep update_sph_material(SphParticleStore& P, const std::vector<PartModel>& m
       return out;
     }
     P.sound_speed[i] = c;
-    const double h = smoothing_length(params, P.mass[i], rho, std::abs(P.r[i] + dt * P.vr[i]));  // at x^{n+1}
-    const double speed = std::hypot(P.vr[i], P.vz[i]);
-    dt_next = std::min(dt_next, params.courant * h / (c + speed + 1.2 * (alpha * c + beta * w.max_mu[i])));
+    const double h = smoothing_length(params, P, i, rho, std::abs(P.r[i] + dt * P.vr[i]));  // at x^{n+1}
+    const double signal = std::max(alpha, 1.0) * c + beta * w.max_mu[i];  // SphParams::courant
+    dt_next = std::min(dt_next, params.courant * h / signal);
   }
   out.dt_next = dt_next;
   return out;

@@ -41,7 +41,11 @@ struct SphParams {
   // h = smoothing_factor * sqrt(m / (rho r)): h over the particle spacing (m / (rho r) is the
   // ring's cross-section area), i.e. h proportional to (m/rho)^(1/d) with d = 2 in the r–z plane.
   double smoothing_factor = 1.3;
-  double courant = 0.3;  // C in dt = C h / (c + |v| + 1.2 (alpha c + beta mu_max)) (Monaghan 1989)
+  // C in dt = C h / v_sig, v_sig = alpha c + beta mu_max, the signal speed of the particle's
+  // fastest approaching pair (Monaghan 1997, J. Comput. Phys. 136, 298; Price 2012, J. Comput.
+  // Phys. 231, 759, section 2.8): relative, not lab-frame, speeds — a fragment in free flight is
+  // not held to a smaller step by its own velocity.
+  double courant = 0.3;
   // The axis correction (sph_axisymmetric.cpp, docs/solver.md); off only to measure what it does.
   bool axis_correction = true;
 };

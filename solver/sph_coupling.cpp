@@ -74,6 +74,11 @@ std::string SphCoupling::update_sph_particles(State& s, double dt) {
   ParticleStore& Pw = s.particles;
   std::copy(S.energy.begin(), S.energy.end(), Pw.energy.begin());
   std::copy(S.temperature.begin(), S.temperature.end(), Pw.temperature.begin());
+  // The contact radius with the element faces: half the particle's spacing, sqrt(A) / 2 with A
+  // its section now (h / smoothing factor is sqrt(A), sph_axisymmetric.cpp), as the conversion
+  // set it for the element's sub-cell (conversion.cpp), so a compressed layer stays as close to
+  // a face as a continuum's boundary would be (tests/test_sph_coupling.cpp: the interface).
+  for (int i = 0; i < n; ++i) Pw.nominal_radius[i] = 0.5 * S.h[i] / params_.smoothing_factor;
   dt_limit_ = step.dt_next;
   return {};
 }
@@ -85,8 +90,12 @@ void SphCoupling::add_sph_particles(State& s) {
   copy_kinematics(s);
   // Fractured: the element's deviatoric stress is released at conversion (its internal energy,
   // a scalar, is kept whole, so the ledger does not change), and a tension it held is gone.
+  // Its section counts from the radius it has now (SphParticleStore::section_radius).
   SphParticleStore& S = s.sph;
-  for (int i = first; i < S.size(); ++i) S.s_rr[i] = S.s_zz[i] = S.s_tt[i] = S.s_rz[i] = 0.0;
+  for (int i = first; i < S.size(); ++i) {
+    S.s_rr[i] = S.s_zz[i] = S.s_tt[i] = S.s_rz[i] = 0.0;
+    S.section_radius[i] = S.r[i];
+  }
   const double dt_new = initialise_sph(s.sph, models_, params_, work_, first);
   dt_limit_ = std::min(dt_limit_, dt_new);
 }

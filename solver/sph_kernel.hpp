@@ -40,16 +40,24 @@ inline constexpr double cubic_spline_normalisation() {
   else return 1.0 / std::numbers::pi;
 }
 
+// h^k for a small whole k, by multiplication (std::pow costs a library call in the pair loops).
+template <int kPower>
+inline constexpr double whole_power(double h) {
+  double p = 1.0;
+  for (int i = 0; i < kPower; ++i) p *= h;
+  return p;
+}
+
 // W(|x|, h) = sigma_d / h^d f(|x|/h).
 template <int kDimension>
 inline double sph_kernel(double distance, double h) {
-  return cubic_spline_normalisation<kDimension>() / std::pow(h, kDimension) * cubic_spline_shape(distance / h);
+  return cubic_spline_normalisation<kDimension>() / whole_power<kDimension>(h) * cubic_spline_shape(distance / h);
 }
 
 // dW/d|x| = sigma_d / h^(d+1) f'(|x|/h); the gradient is this times x / |x|.
 template <int kDimension>
 inline double sph_kernel_slope(double distance, double h) {
-  return cubic_spline_normalisation<kDimension>() / std::pow(h, kDimension + 1) *
+  return cubic_spline_normalisation<kDimension>() / whole_power<kDimension + 1>(h) *
          cubic_spline_shape_slope(distance / h);
 }
 

@@ -13,6 +13,11 @@ struct SphParticleStore {
   std::vector<double> mass;  // per radian (the ring's mass / 2 pi), constant
   std::vector<double> density;  // true density rho (kg/m^3), by the continuity equation
   std::vector<double> h;  // smoothing length, from the area m / (rho r) (sph_axisymmetric.hpp)
+  // The largest radius at which the ring's section m / (rho r) sets its smoothing length. Fractured
+  // debris: its radius at conversion — a fractured ring stretched round the hoop breaks into
+  // fragments that keep their own size instead of thinning as 1/r, so h does not shrink (nor the
+  // time step with it) as the cloud expands. Intact material (0 on entry): unbounded.
+  std::vector<double> section_radius;
   std::vector<double> pressure;
   std::vector<double> s_rr, s_zz, s_tt, s_rz;  // deviatoric stress
   std::vector<double> plastic_strain, temperature;
@@ -22,8 +27,8 @@ struct SphParticleStore {
 
   int size() const { return static_cast<int>(r.size()); }
   void resize(int n) {
-    for (auto* v : {&r, &z, &vr, &vz, &mass, &density, &h, &pressure, &s_rr, &s_zz, &s_tt, &s_rz, &plastic_strain,
-                    &temperature, &energy, &sound_speed})
+    for (auto* v : {&r, &z, &vr, &vz, &mass, &density, &h, &section_radius, &pressure, &s_rr, &s_zz, &s_tt, &s_rz,
+                    &plastic_strain, &temperature, &energy, &sound_speed})
       v->assign(n, 0.0);
     part.assign(n, 0);
   }

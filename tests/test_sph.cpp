@@ -45,8 +45,8 @@ void add_block(SphParticleStore& P, const PartModel& model, int part, double r0,
       P.density.push_back(model.density0);
       P.part.push_back(part);
       P.temperature.push_back(model.strength.t_ref);
-      for (auto* v :
-           {&P.h, &P.pressure, &P.s_rr, &P.s_zz, &P.s_tt, &P.s_rz, &P.plastic_strain, &P.energy, &P.sound_speed})
+      for (auto* v : {&P.h, &P.section_radius, &P.pressure, &P.s_rr, &P.s_zz, &P.s_tt, &P.s_rz, &P.plastic_strain,
+                      &P.energy, &P.sound_speed})
         v->push_back(0.0);
     }
 }
