@@ -15,6 +15,7 @@
 #include "cli_options.hpp"
 #include "http_api.hpp"
 #include "http_server.hpp"
+#include "origin_policy.hpp"
 #include "run_store.hpp"
 #include "server_lock.hpp"
 #include "work_scheduler.hpp"
@@ -26,9 +27,13 @@ const char* const serve_help =
     "and runs (queued in the store, resumed after a restart), watch them, fetch BLE curves as JSON, and\n"
     "a page at / with the plots. Listens on --host (default 127.0.0.1, this machine only) and --port\n"
     "(default 8080; 0 picks a free one), and prints the address on stdout. --workers N (default 2)\n"
-    "items run at once, each campaign on cores/N solver threads. --token T: POST and DELETE need\n"
-    "'Authorization: Bearer T'. One server per store file. SIGINT/SIGTERM stop it; running work\n"
-    "resumes on the next start.\n";
+    "items run at once, each campaign on cores/N solver threads. --token T: every request but GET,\n"
+    "HEAD and OPTIONS needs 'Authorization: Bearer T'. --max-queue N (default 100) items queued or\n"
+    "running in all, --max-queue-per-submitter N (default 20) from one client address; more is 429.\n"
+    "Requests must name this service in Host and, from a browser, Origin: --allowed-origin URL (again\n"
+    "for more) adds a site, e.g. the public https:// address of a reverse proxy. --max-connections N\n"
+    "(default 256, at most 900) connections open at once. One server per store file. SIGINT/SIGTERM\n"
+    "stop it; running work resumes on the next start.\n";
 
 namespace {
 
@@ -40,7 +45,14 @@ struct ServeArgs {
   int port = 8080;
   int workers = 2;
   std::string token;
+  server::QueueLimits queue;
+  std::vector<std::string> allowed_origins;
+  int max_connections = server::ListenOptions{}.max_connections;
 };
+
+// httplib (0.11, Debian 12) may be built to wait on sockets with select(), which answers 500 on a
+// descriptor numbered 1024 or more: the connections open at once stay well below that.
+constexpr int most_connections = 900;
 
 ServeArgs parse_serve_args(const std::vector<std::string>& args) {
   ServeArgs parsed;
@@ -51,6 +63,11 @@ ServeArgs parse_serve_args(const std::vector<std::string>& args) {
     else if (o.is("--port")) parsed.port = o.integer_in(0, 65535);
     else if (o.is("--workers")) parsed.workers = o.positive_int(64);
     else if (o.is("--token")) parsed.token = o.non_empty_value();
+    else if (o.is("--max-queue")) parsed.queue.max_queue = o.positive_int(100000);
+    else if (o.is("--max-queue-per-submitter")) parsed.queue.max_per_submitter = o.positive_int(100000);
+    else if (o.is("--allowed-origin"))
+      parsed.allowed_origins.push_back(server::OriginPolicy::normalise_origin(o.non_empty_value()));
+    else if (o.is("--max-connections")) parsed.max_connections = o.integer_in(16, most_connections);
     else if (o.is_option()) o.unknown();
     else throw ConfigError(o.arg(), "unexpected argument");
   }
@@ -103,10 +120,12 @@ int command_serve(const std::vector<std::string>& args) {
     scheduling.jobs_per_item = std::max(1, cores / parsed.workers);
     scheduling.log = log_line;
     server::WorkScheduler scheduler(scheduling);
-    server::HttpApi api(api_store, scheduler, server::ApiOptions{parsed.token});
+    server::HttpApi api(api_store, scheduler, server::ApiOptions{parsed.token, parsed.queue});
     server::ListenOptions listening;
     listening.host = parsed.host;
     listening.port = parsed.port;
+    listening.max_connections = parsed.max_connections;
+    listening.allowed_origins = parsed.allowed_origins;
     listening.access_log = log_line;
     server::HttpServer http(api, listening);
     const int port = http.bind();

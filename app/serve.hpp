@@ -1,6 +1,7 @@
 #pragma once
-// `hvi serve [--db FILE] [--host 127.0.0.1] [--port 8080] [--workers N] [--token T]` (SPEC §7, §8):
-// the HTTP service over the same SQLite file as the command line (docs/http-api.md).
+// `hvi serve [--db FILE] [--host 127.0.0.1] [--port 8080] [--workers N] [--token T] [--max-queue N]
+// [--max-queue-per-submitter N] [--allowed-origin URL]... [--max-connections N]` (SPEC §7, §8): the
+// HTTP service over the same SQLite file as the command line (docs/http-api.md).
 #include <string>
 #include <vector>
 

@@ -1,5 +1,7 @@
 #include "http_api.hpp"
 
+#include <cctype>
+#include <filesystem>
 #include <functional>
 
 #include "api_error.hpp"
@@ -65,6 +67,25 @@ std::string quoted_segment(const std::string& text) {
   return "'" + (text.size() > limit ? text.substr(0, limit) + "..." : text) + "'";
 }
 
+// Methods that only read: every other one (POST, DELETE, and those no path takes) needs the token.
+bool reads_only(const std::string& method) { return method == "GET" || method == "HEAD" || method == "OPTIONS"; }
+
+// A body must be JSON, and say so: a web page can make a browser send text/plain, form or multipart
+// bodies anywhere without asking, but application/json only where the server allows it (CORS),
+// which this one never does.
+void require_json_body(const ApiRequest& r) {
+  if (!r.has_body && r.method != "POST" && r.method != "PUT" && r.method != "PATCH") return;
+  std::string media = r.content_type.substr(0, r.content_type.find(';'));
+  media.erase(0, media.find_first_not_of(" \t"));
+  media.erase(media.find_last_not_of(" \t") + 1);
+  for (char& c : media) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (media != "application/json")
+    throw ApiError(415, "Content-Type",
+                   "the body must be a JSON document sent with 'Content-Type: application/json' (got " +
+                       (r.content_type.empty() ? std::string("no Content-Type") : quoted_segment(r.content_type)) +
+                       ")");
+}
+
 }  // namespace
 
 ApiResponse error_response(int status, const std::string& field, const std::string& message) {
@@ -72,27 +93,55 @@ ApiResponse error_response(int status, const std::string& field, const std::stri
 }
 
 HttpApi::HttpApi(RunStore& store, WorkScheduler& scheduler, ApiOptions options)
-    : store_(store), scheduler_(scheduler), options_(std::move(options)) {}
+    : store_(store),
+      scheduler_(scheduler),
+      options_(std::move(options)),
+      redact_(store.path()),
+      quota_(store, options_.queue) {}
+
+ApiResponse HttpApi::refusal(int status, const std::string& field, const std::string& message) const {
+  ApiResponse r = error_response(status, redact_(field), redact_(message));
+  if (status == 401) r.headers.emplace_back("WWW-Authenticate", "Bearer");
+  if (status == 429) r.headers.emplace_back("Retry-After", "30");
+  return r;
+}
 
 ApiResponse HttpApi::handle(const ApiRequest& request) noexcept {
   try {
     return route(request);
   } catch (const ApiError& e) {
-    ApiResponse r = error_response(e.status, e.field, e.what());
-    if (e.status == 401) r.headers.emplace_back("WWW-Authenticate", "Bearer");
-    return r;
+    return refusal(e.status, e.field, e.what());
   } catch (const ConfigError& e) {
-    return error_response(400, e.field, e.what());
+    return refusal(400, e.field, e.what());
   } catch (const StoreError& e) {
-    return error_response(503, "", std::string("store unavailable: ") + e.what());
+    return refusal(503, "", std::string("store unavailable: ") + e.what());
   } catch (const std::exception& e) {
-    return error_response(500, "", std::string("internal error: ") + e.what());
+    return refusal(500, "", std::string("internal error: ") + e.what());
   } catch (...) {
-    return error_response(500, "", "internal error");
+    return refusal(500, "", "internal error");
   }
 }
 
+std::optional<ApiResponse> HttpApi::refusal_before_body(const ApiRequest& head) noexcept {
+  try {
+    check_head(head);
+    return std::nullopt;
+  } catch (const ApiError& e) {
+    return refusal(e.status, e.field, e.what());
+  } catch (...) {
+    return refusal(500, "", "internal error");
+  }
+}
+
+// Before the path is looked at, as docs/http-api.md says: without the token a client learns
+// nothing, not even which paths exist (401 comes before 404 and 405).
+void HttpApi::check_head(const ApiRequest& r) const {
+  if (!reads_only(r.method)) require_token(r);
+  require_json_body(r);
+}
+
 ApiResponse HttpApi::route(const ApiRequest& r) {
+  check_head(r);
   const std::vector<std::string> s = segments_of(r.path);
   std::string id;
   using Handlers = std::vector<std::pair<std::string, std::function<ApiResponse()>>>;
@@ -118,11 +167,8 @@ ApiResponse HttpApi::route(const ApiRequest& r) {
   }
 
   const std::string method = r.method == "HEAD" ? "GET" : r.method;  // HEAD: GET without the body
-  for (const auto& [name, handler] : handlers) {
-    if (name != method) continue;
-    if (method == "POST" || method == "DELETE") require_token(r);
-    return handler();
-  }
+  for (const auto& [name, handler] : handlers)
+    if (name == method) return handler();
   std::string allow;
   for (const auto& [name, handler] : handlers)
     allow += (allow.empty() ? "" : ", ") + name + (name == "GET" ? ", HEAD" : "");
@@ -188,7 +234,7 @@ ApiResponse HttpApi::health() {
       200, {{"status", "ok"},
             {"version", HVI_VERSION},
             {"solver_build", solver_build()},
-            {"db", store_.path()},
+            {"db", std::filesystem::path(store_.path()).filename().string()},  // not the server's folders
             {"workers", scheduler_.workers()},
             {"token_required", !options_.token.empty()},
             {"queue", {{"queued", q.queued}, {"running", q.running}, {"done", q.done}, {"cancelled", q.cancelled}}}});
@@ -206,8 +252,10 @@ ApiResponse HttpApi::submit_campaign(const ApiRequest& r) {
   CampaignState state{};
   {
     std::lock_guard lock(submit_mutex_);
+    quota_.check(r.submitter);
     id = create_or_find_campaign(store_, spec);
     state = scheduler_.queue_campaign(id);
+    quota_.record(r.submitter, WorkKind::campaign, id, state);
   }
   ApiResponse response =
       json_response(202, {{"id", id}, {"state", to_string(state)}, {"url", "/api/campaigns/" + std::to_string(id)}});
@@ -243,7 +291,13 @@ ApiResponse HttpApi::get_ble(const std::string& id, bool as_svg) {
 
 ApiResponse HttpApi::submit_run(const ApiRequest& r) {
   const json scene = run_request(r.body);
-  const RunSubmission submitted = scheduler_.submit_run(scene);
+  RunSubmission submitted;
+  {
+    std::lock_guard lock(submit_mutex_);
+    quota_.check(r.submitter);
+    submitted = scheduler_.submit_run(scene);
+    quota_.record(r.submitter, WorkKind::run, submitted.request.id, submitted.request.state);
+  }
   const std::string url = "/api/runs/" + std::to_string(submitted.request.id);
   ApiResponse response = json_response(202, {{"id", submitted.request.id},
                                              {"state", to_string(submitted.request.state)},

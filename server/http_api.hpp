@@ -1,15 +1,20 @@
 #pragma once
 // The HTTP API (SPEC §7; docs/http-api.md) as a function from request to response, apart from the
-// socket: routing, the bearer token, validation and the JSON answers. Every failure becomes a JSON
-// error {"error", "field"} with its status — 400 bad input, 401 no token, 404 unknown path or id,
-// 405 wrong method, 500/503 internal or store failure — and never an exception.
+// socket: the bearer token, the JSON content type, routing, validation, the queue's limits and the
+// JSON answers. Every failure becomes a JSON error {"error", "field"} with its status — 400 bad
+// input, 401 no token, 404 unknown path or id, 405 wrong method, 415 a body that is not JSON, 429
+// queue full, 500/503 internal or store failure — and never an exception, and no answer names a
+// folder of the server's (path_redaction.hpp).
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "path_redaction.hpp"
 #include "run_store.hpp"
+#include "submission_quota.hpp"
 #include "work_scheduler.hpp"
 
 namespace hvi::server {
@@ -19,7 +24,10 @@ struct ApiRequest {
   std::string path;  // percent-decoded, without the query
   std::multimap<std::string, std::string> query;
   std::string body;
+  bool has_body = false;  // the request declares a body (Content-Length or Transfer-Encoding)
+  std::string content_type;  // the Content-Type header, "" when absent
   std::string authorization;  // the Authorization header, "" when absent
+  std::string submitter;  // who the queue limits count it against: the client's address
 };
 
 struct ApiResponse {
@@ -30,7 +38,8 @@ struct ApiResponse {
 };
 
 struct ApiOptions {
-  std::string token;  // when set, POST and DELETE need "Authorization: Bearer <token>"
+  std::string token;  // when set, every method but GET, HEAD and OPTIONS needs "Authorization: Bearer <token>"
+  QueueLimits queue;
 };
 
 class HttpApi {
@@ -39,10 +48,15 @@ class HttpApi {
   HttpApi(RunStore& store, WorkScheduler& scheduler, ApiOptions options);
 
   ApiResponse handle(const ApiRequest& request) noexcept;
+  // What handle() would refuse the request for before looking at its body (the token, the content
+  // type), so that the transport can answer without reading the body; nullopt when nothing.
+  std::optional<ApiResponse> refusal_before_body(const ApiRequest& head) noexcept;
 
  private:
   ApiResponse route(const ApiRequest& request);
+  void check_head(const ApiRequest& request) const;
   void require_token(const ApiRequest& request) const;
+  ApiResponse refusal(int status, const std::string& field, const std::string& message) const;
 
   ApiResponse index_page(const ApiRequest& request);
   ApiResponse health();
@@ -61,9 +75,12 @@ class HttpApi {
   RunStore& store_;
   WorkScheduler& scheduler_;
   ApiOptions options_;
-  // Finding-or-creating a campaign is a read then a write: one submission at a time, so two equal
-  // documents posted together are one campaign.
+  PathRedaction redact_;
+  // Finding-or-creating a campaign is a read then a write, and the queue's limits are checked
+  // before queueing: one submission at a time, so two equal documents posted together are one
+  // campaign and no two submissions both take the last place in the queue.
   std::mutex submit_mutex_;
+  SubmissionQuota quota_;  // under submit_mutex_
 };
 
 // A JSON error body: {"error": message, "field": field or null}.

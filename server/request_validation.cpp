@@ -7,6 +7,7 @@
 #include "config_error.hpp"
 #include "material_io.hpp"  // config_dir
 #include "scene_io.hpp"
+#include "text_limits.hpp"
 
 namespace hvi::server {
 namespace {
@@ -82,6 +83,7 @@ json parse_json_body(std::string_view body) {
 
 CampaignSpec campaign_request(std::string_view body) {
   json doc = parse_json_body(body);
+  check_text_sizes(doc);
   std::string shield_path;
   if (doc.is_object() && doc.contains("shield") && doc["shield"].is_string()) {
     shield_path = shield_file(doc["shield"].get<std::string>()).string();
@@ -100,6 +102,7 @@ CampaignSpec campaign_request(std::string_view body) {
 json run_request(std::string_view body) {
   json scene = parse_json_body(body);
   if (!scene.is_object()) throw ApiError(400, "body", "a scene must be a JSON object");
+  check_text_sizes(scene);
   try {
     scene_from_json(scene);
   } catch (const ConfigError& e) {

@@ -21,14 +21,15 @@ constexpr int max_body_nesting = 64;
 // no double holds.
 nlohmann::json parse_json_body(std::string_view body);
 
-// A campaign document (docs/campaign-format.md), validated as `hvi campaign` validates a file. A
+// A campaign document (docs/campaign-format.md), validated as `hvi campaign` validates a file, its
+// strings held to text_limits.hpp. A
 // shield given by path is read from the server's configs: it resolves against
 // <configs>/campaigns (as the stock campaign files' "../scenes/x.json" do) and must stay inside
 // <configs>; an absolute path or one that leaves it is refused (field "shield").
 CampaignSpec campaign_request(std::string_view body);
 
-// A scene (docs/scene-format.md), validated as `hvi run` validates a file; returns it as the run's
-// resolved input.
+// A scene (docs/scene-format.md), validated as `hvi run` validates a file, its strings held to
+// text_limits.hpp; returns it as the run's resolved input.
 nlohmann::json run_request(std::string_view body);
 
 // An id in a path: a positive decimal integer written without sign or leading zeros, else nullopt
