@@ -134,8 +134,10 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(Structure.IncludeGraphHasNoCycleAndDbKnowsNoSolver PROPERTIES LABELS unit)
 endif()
 
-# The server tests also talk HTTP themselves and read Chromium's PNG screenshots (zlib).
+# The server tests also talk HTTP themselves and read Chromium's PNG screenshots (zlib); the
+# hardening tests check the server's pieces (framing, origins, limits) directly too.
 target_link_libraries(test_server PRIVATE hvi_server PkgConfig::HTTPLIB ZLIB::ZLIB)
+target_link_libraries(test_http_hardening PRIVATE hvi_server PkgConfig::HTTPLIB)
 
 # Benchmarks print figures; they are not tests.
 file(GLOB HVI_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)

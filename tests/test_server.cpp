@@ -2,7 +2,9 @@
 // process on a free loopback port, spoken to over HTTP. A small real campaign end to end and
 // compared with `hvi ble`; single runs and their reuse; malformed and hostile requests each with its
 // status while the server stays healthy; 50 submissions at once; kill -9 mid-campaign and resume;
-// cancel; and the page rendered by headless Chromium. Plus the store's v1 -> v2 migration.
+// cancel; and the page rendered by headless Chromium. Plus the store's v1 -> v2 migration. The
+// server process and client helpers are serve_client.hpp's; slow clients, cross-site requests and
+// the other limits of issue 14 are test_http_hardening.cpp's.
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <zlib.h>
@@ -32,230 +34,12 @@
 #include "input_hash.hpp"
 #include "run_key.hpp"
 #include "run_store.hpp"
+#include "serve_client.hpp"
 #include "solver_build.hpp"
 
 namespace {
 
-using nlohmann::json;
-using namespace std::chrono_literals;
-namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-
-const std::string source_dir = HVI_SOURCE_DIR;
-
-double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-// A fresh folder per test, removed afterwards.
-class ScratchDir {
- public:
-  explicit ScratchDir(const std::string& name)
-      : path_(fs::temp_directory_path() / ("hvi_test_server_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// `hvi serve` as a child process. The port is the one it prints on stdout (it binds port 0).
-class ServeProcess {
- public:
-  ServeProcess(const std::string& db, const fs::path& log, std::vector<std::string> extra = {}) : log_(log) {
-    std::vector<std::string> args = {HVI_BINARY, "serve", "--db", db, "--port", "0"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    int out[2];
-    if (::pipe(out) != 0) throw std::runtime_error("pipe");
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::dup2(out[1], STDOUT_FILENO);
-      const int err = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-      ::dup2(err, STDERR_FILENO);
-      ::close(out[0]);
-      std::vector<char*> argv;
-      for (std::string& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-    ::close(out[1]);
-    // The first stdout line: "hvi serve: listening on http://127.0.0.1:PORT (...)".
-    std::string line;
-    pollfd p{out[0], POLLIN, 0};
-    const auto start = Clock::now();
-    while (line.find('\n') == std::string::npos && seconds_since(start) < 30) {
-      if (::poll(&p, 1, 200) <= 0) continue;
-      char buffer[256];
-      const ssize_t n = ::read(out[0], buffer, sizeof buffer);
-      if (n <= 0) break;
-      line.append(buffer, static_cast<std::size_t>(n));
-    }
-    ::close(out[0]);
-    std::smatch m;
-    if (!std::regex_search(line, m, std::regex(R"(listening on http://127\.0\.0\.1:(\d+))")))
-      throw std::runtime_error("hvi serve did not start: '" + line + "'; log: " + read_text(log));
-    port_ = std::stoi(m[1]);
-  }
-  ~ServeProcess() { kill(SIGKILL); }
-
-  int port() const { return port_; }
-  std::string log() const { return read_text(log_); }
-  bool alive() const { return pid_ > 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0; }
-
-  // Sends the signal and reaps the process; returns its wait status.
-  int kill(int signal) {
-    if (pid_ <= 0) return 0;
-    ::kill(pid_, signal);
-    int status = 0;
-    ::waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return status;
-  }
-
- private:
-  fs::path log_;
-  pid_t pid_ = -1;
-  int port_ = 0;
-};
-
-struct Reply {
-  int status = 0;  // 0: no answer at all (body says why)
-  std::string body;
-  std::string content_type;
-  httplib::Headers headers;
-  json doc() const { return json::parse(body, nullptr, false); }
-};
-
-Reply reply_of(const httplib::Result& r) {
-  Reply out;
-  if (!r) {
-    out.body = "no answer: " + httplib::to_string(r.error());
-    return out;
-  }
-  out.status = r->status;
-  out.body = r->body;
-  out.content_type = r->get_header_value("Content-Type");
-  out.headers = r->headers;
-  return out;
-}
-
-httplib::Client client(int port) {
-  httplib::Client c("127.0.0.1", port);
-  c.set_connection_timeout(5, 0);
-  c.set_read_timeout(30, 0);
-  return c;
-}
-
-Reply get(int port, const std::string& path) { return reply_of(client(port).Get(path.c_str())); }
-Reply post(int port, const std::string& path, const std::string& body, const httplib::Headers& headers = {}) {
-  return reply_of(client(port).Post(path.c_str(), headers, body, "application/json"));
-}
-Reply del(int port, const std::string& path, const httplib::Headers& headers = {}) {
-  return reply_of(client(port).Delete(path.c_str(), headers));
-}
-
-// Bytes straight onto a socket, for requests an HTTP client would refuse to send; returns the
-// response (headers and a Content-Length body) or what came before the server closed the connection
-// or 5 s passed. Without `await_answer` it hangs up right after sending.
-std::string raw_exchange(int port, const std::string& bytes, bool await_answer = true) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_port = htons(static_cast<std::uint16_t>(port));
-  ::inet_pton(AF_INET, "127.0.0.1", &address.sin_addr);
-  std::string answer;
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0) {
-    ::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL);
-    pollfd p{fd, POLLIN, 0};
-    const auto start = Clock::now();
-    auto complete = [&] {
-      const std::size_t end = answer.find("\r\n\r\n");
-      if (end == std::string::npos) return false;
-      std::smatch m;
-      const std::string head = answer.substr(0, end);
-      const std::size_t length =
-          std::regex_search(head, m, std::regex("Content-Length: (\\d+)")) ? std::stoul(m[1]) : 0;
-      return answer.size() >= end + 4 + length;
-    };
-    while (await_answer && !complete() && seconds_since(start) < 5) {
-      if (::poll(&p, 1, 200) <= 0) continue;
-      char buffer[4096];
-      const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
-      if (n <= 0) break;
-      answer.append(buffer, static_cast<std::size_t>(n));
-    }
-  }
-  ::close(fd);
-  return answer;
-}
-
-int raw_status(const std::string& answer) {
-  std::smatch m;
-  return std::regex_search(answer, m, std::regex(R"(^HTTP/1\.[01] (\d{3}))")) ? std::stoi(m[1]) : 0;
-}
-
-// Polls GET path until its "state" is one of `final_states` or the time is up; returns the last doc.
-json wait_for_state(int port, const std::string& path, const std::set<std::string>& final_states,
-                    std::chrono::seconds timeout) {
-  const auto start = Clock::now();
-  json doc;
-  while (seconds_since(start) < timeout.count()) {
-    const Reply r = get(port, path);
-    if (r.status == 200) {
-      doc = r.doc();
-      if (final_states.count(doc.value("state", ""))) return doc;
-    }
-    std::this_thread::sleep_for(100ms);
-  }
-  return doc;
-}
-
-// Runs a command line; returns its exit status and stdout.
-std::pair<int, std::string> run_command(const std::string& command) {
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return {-1, ""};
-  std::string out;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-json monolithic_scene() { return json::parse(read_text(source_dir + "/configs/scenes/monolithic.json")); }
-
-// The small real campaign: the monolithic shield on a 1 mm mesh (the projectile is never refined),
-// two velocities, a 1 mm tolerance on [1, 4] mm: four runs or so, well under a second of solving.
-json tiny_campaign(const std::string& name) {
-  json shield = monolithic_scene();
-  shield["mesh"]["size_mm"] = 1.0;
-  return {{"name", name},
-          {"shield", shield},
-          {"velocities_km_s", {3, 6}},
-          {"diameter_bracket_mm", {1, 4}},
-          {"tolerance_mm", 1.0},
-          {"projectile_elements_per_diameter", 0}};
-}
-
-// One scene for POST /api/runs: the monolithic shield, coarse, at the given diameter.
-json small_run(double diameter_mm) {
-  json scene = monolithic_scene();
-  scene["mesh"]["size_mm"] = 1.0;
-  scene["projectile"]["diameter_mm"] = diameter_mm;
-  scene["projectile"]["velocity_km_s"] = 5.0;
-  scene["output"]["pictures"] = false;
-  return scene;
-}
+using namespace hvi::serve_test;
 
 std::int64_t count_rows(const std::string& db, const std::string& sql) {
   hvi::Database connection(db, 5s);
@@ -515,9 +299,10 @@ TEST(Server, BadAndHostileRequestsGetTheirStatusAndTheServerStaysHealthy) {
     expect_error(post(port, "/api/runs", "[1, 2, 3]", auth), 400, "body", "array for a scene");
   }
 
-  // Bodies over 1 MiB: declared (Content-Length) and streamed (chunked, no length).
+  // Bodies over 1 MiB: declared (Content-Length: refused on the head) and streamed (chunked, no
+  // length: refused where the limit is reached).
   const std::string big(1u << 20 | 1u, ' ');
-  expect_error(post(port, "/api/campaigns", big, auth), 413, "body", "body over 1 MiB");
+  expect_error(post(port, "/api/campaigns", big, auth), 413, "Content-Length", "body over 1 MiB");
   {
     httplib::Client c = client(port);
     std::size_t sent = 0;
@@ -574,15 +359,19 @@ TEST(Server, BadAndHostileRequestsGetTheirStatusAndTheServerStaysHealthy) {
     expect_error(del(port, "/api/health", auth), 405, "method", "DELETE on health");
     expect_error(post(port, "/api/campaigns/1/ble", "{}", auth), 405, "method", "POST on ble");
     expect_error(get(port, "/api/runs"), 405, "method", "GET on runs");
-    const std::string trace = raw_exchange(port, "TRACE /api/health HTTP/1.1\r\nHost: x\r\n\r\n");
+    const std::string trace = raw_exchange(
+        port, "TRACE /api/health HTTP/1.1\r\n" + host_header(port) + "Authorization: Bearer " + token + "\r\n\r\n");
     EXPECT_EQ(raw_status(trace), 405) << trace;
   }
 
   // Garbage on the wire: refused, connection closed, nothing else disturbed.
   EXPECT_EQ(raw_status(raw_exchange(port, "GARBAGE\r\n\r\n")), 400);
   EXPECT_EQ(raw_status(raw_exchange(port, "GET /api/health HTTP/9.9\r\n\r\n")), 400);
-  raw_exchange(port, "POST /api/campaigns HTTP/1.1\r\nHost: x\r\nContent-Length: 1000\r\n\r\n{\"na", false);
-  EXPECT_EQ(raw_status(raw_exchange(port, "GET /" + std::string(20000, 'a') + " HTTP/1.1\r\nHost: x\r\n\r\n")), 414);
+  raw_exchange(port, "POST /api/campaigns HTTP/1.1\r\n" + host_header(port) + "Content-Length: 1000\r\n\r\n{\"na",
+               false);
+  EXPECT_EQ(
+      raw_status(raw_exchange(port, "GET /" + std::string(20000, 'a') + " HTTP/1.1\r\n" + host_header(port) + "\r\n")),
+      414);
 
   // Still healthy, nothing was written, and a good request still works.
   ASSERT_TRUE(server.alive()) << server.log();
@@ -603,7 +392,8 @@ TEST(Server, BadAndHostileRequestsGetTheirStatusAndTheServerStaysHealthy) {
 TEST(Server, FiftyConcurrentSubmissionsAreAllAcceptedAndAllFinish) {
   ScratchDir dir("fifty");
   const std::string db = dir.file("hvi.db");
-  ServeProcess server(db, dir.path() / "serve.log");
+  // All fifty come from one address: its share of the queue (20 by default) is raised for them.
+  ServeProcess server(db, dir.path() / "serve.log", {"--max-queue-per-submitter", "50"});
   const int port = server.port();
 
   // Even submitters post campaigns (distinct names, the same runs: the first to need a run
@@ -730,24 +520,6 @@ TEST(Server, KilledMidCampaignTheRestartedServerCompletesItWithEveryRunStoredOnc
     EXPECT_EQ(a["d_fail_mm"], b["d_fail_mm"]) << a["velocity_km_s"];
     EXPECT_EQ(a["runs"], b["runs"]) << a["velocity_km_s"];
   }
-}
-
-// Runs that take seconds each whatever the solver makes of an impact: the projectile is still in
-// free flight when the run ends (40 mm from the plate at 0.5-0.6 km/s, 30 us of a 0.05 mm mesh, about
-// 3 s a run), so each search ends at the bracket's upper end after one run (no failure) and the
-// campaign is one run per velocity.
-json slow_campaign(const std::string& name) {
-  json shield = monolithic_scene();
-  shield["mesh"]["size_mm"] = 0.05;
-  shield["mesh"]["growth"] = 1.3;
-  shield["projectile"]["gap_mm"] = 40;
-  shield["time"] = {{"relative_to", "start"}, {"end_us", 30}};
-  return {{"name", name},
-          {"shield", shield},
-          {"velocities_km_s", {0.5, 0.52, 0.54, 0.56, 0.58, 0.6}},
-          {"diameter_bracket_mm", {0.5, 1.5}},
-          {"tolerance_mm", 0.1},
-          {"projectile_elements_per_diameter", 0}};
 }
 
 TEST(Server, CancelStopsRunningSolvesPromptlyAndKeepsStoredRuns) {
