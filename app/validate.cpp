@@ -129,8 +129,9 @@ int command_validate(const std::vector<std::string>& args) {
     if (!errors.empty()) std::cout << "\nruns in error (they fail every target):\n" << errors;
     std::cout << "\ntargets (reference rows); beats LS-DYNA cells read best (lin, nonlin):\n"
               << verdict.text() << "\n"
-              << "residual velocity taken apart: momentum lost by kind of contact (% of impact), and the leading "
-                 "material's velocity (front %, shown, not judged):\n"
+              << "where the momentum went: centre-of-mass velocity (com %), momentum lost by kind of contact "
+                 "(% of impact), SPEC §4's residual and the leading material's velocity (front %, shown, not "
+                 "judged):\n"
               << momentum.text() << "\n"
               << summary_lines(summary) << "written: " << json_file.string() << ", " << md_file.string() << "\n";
   }

@@ -249,7 +249,9 @@ std::string validation_markdown(const SeriesSetting& setting, const Table& resul
     md << ".";
   }
   md << "\n\nDefinitions of the measurements: [docs/measurements.md](docs/measurements.md). resid = residual "
-        "velocity, % of impact velocity; err pp = ours - exp in percentage points; hole / cloud err % = (ours - "
+        "velocity (SPEC §4: the leading half of the projectile's mass), % of impact velocity, judged against "
+        "exp; com = centre-of-mass velocity, beside the published LS-DYNA figures lin / nonlin (which "
+        "measured that); err pp = ours - exp in percentage points; hole / cloud err % = (ours - "
         "exp) / exp; conv % = projectile mass converted to particles, conv T % = share of it failed by "
         "temperature; E err = energy error; - = not measured (or the run ended in "
         "error).\n\n"
@@ -267,13 +269,14 @@ std::string validation_markdown(const SeriesSetting& setting, const Table& resul
      << verdicts.markdown() << "\n";
   std::istringstream lines(summary_lines(s));
   for (std::string line; std::getline(lines, line);) md << "- " << line << "\n";
-  md << "\n## The residual velocity taken apart\n\n"
-     << "loss % = the projectile's loss of axial momentum by tau3, % of the impact momentum (100 - resid), "
-        "and the share each kind of contact took (the run's `momentum_budget`; the three add up to the loss "
-        "to round-off). front % = mean axial velocity of the leading projectile material (ahead of the "
-        "cloud front that 98% of the projectile particle mass lies behind), % of impact, beside the "
-        "experiment's resid: shown, not judged; the target is on the SPEC §4 centre of mass "
-        "(docs/measurements.md).\n\n"
+  md << "\n## Where the projectile's momentum went\n\n"
+     << "com % = the projectile's centre-of-mass velocity at tau3 (what the published simulations reported); "
+        "loss % = its loss of axial momentum, % of the impact momentum (100 - com), and the share each kind "
+        "of contact took (the run's `momentum_budget`; the three add up to the loss to round-off). resid % = "
+        "SPEC §4's centre-disc velocity (the leading half of the projectile's mass), the judged figure. "
+        "front % = mean axial velocity of the leading projectile material (ahead of the cloud front that 98% "
+        "of the projectile particle mass lies behind), % of impact: shown, not judged (docs/measurements.md)."
+        "\n\n"
      << momentum.markdown();
   return md.str();
 }
