@@ -50,10 +50,14 @@ class RunStore {
   static constexpr int schema_version = 3;
 
   // Opens or creates the file, in WAL mode with foreign keys on; creates the schema when absent
-  // (idempotent, safe against a concurrent opener). Throws StoreError when the file is not a
-  // database or carries a newer schema than this binary knows.
+  // (idempotent, safe against a concurrent opener). Every open first runs SQLite's PRAGMA
+  // quick_check and throws StoreDamaged when it finds the file damaged, before anything is read or
+  // written. Throws StoreError when the file is not a database or carries a newer schema than this
+  // binary knows. OpenMode::read_only (the commands that only read, `hvi ble`) writes nothing: the
+  // file must exist and carry this binary's schema, and may be one this process cannot write.
   explicit RunStore(const std::string& path = "hvi.db",
-                    std::chrono::milliseconds busy_timeout = std::chrono::seconds(30));
+                    std::chrono::milliseconds busy_timeout = std::chrono::seconds(30),
+                    OpenMode mode = OpenMode::read_write);
 
   const std::string& path() const { return db_.path(); }
 

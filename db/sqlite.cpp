@@ -2,13 +2,24 @@
 
 namespace hvi {
 
-Database::Database(const std::string& path, std::chrono::milliseconds busy_timeout) : path_(path) {
+namespace {
+
+bool is_damage(int rc) {
+  const int primary = rc & 0xff;
+  return primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB;
+}
+
+}  // namespace
+
+Database::Database(const std::string& path, std::chrono::milliseconds busy_timeout, OpenMode mode) : path_(path) {
   sqlite3* raw = nullptr;
-  const int rc =
-      sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX, nullptr);
+  const int flags = (mode == OpenMode::read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) |
+                    SQLITE_OPEN_FULLMUTEX;
+  const int rc = sqlite3_open_v2(path.c_str(), &raw, flags, nullptr);
   db_.reset(raw);  // sqlite3_open_v2 hands back a handle even on failure; it must still be closed
   if (rc != SQLITE_OK) {
     const std::string message = raw ? sqlite3_errmsg(raw) : sqlite3_errstr(rc);
+    if (is_damage(rc)) throw StoreDamaged(path + ": cannot open database: " + message);
     throw StoreError(path + ": cannot open database: " + message);
   }
   sqlite3_extended_result_codes(raw, 1);
@@ -18,6 +29,7 @@ Database::Database(const std::string& path, std::chrono::milliseconds busy_timeo
 void Database::fail(std::string_view what, int rc) const {
   std::string message = sqlite3_errmsg(db_.get());
   if (message.empty() || message == "not an error") message = sqlite3_errstr(rc);
+  if (is_damage(rc)) throw StoreDamaged(path_ + ": " + std::string(what) + ": " + message);
   throw StoreError(path_ + ": " + std::string(what) + ": " + message);
 }
 

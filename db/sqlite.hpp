@@ -19,11 +19,23 @@ class StoreError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The file is not a sound database: SQLite found it corrupt (SQLITE_CORRUPT, SQLITE_NOTADB), its
+// integrity check failed, or a column the store wrote reads back as something else. Nothing is
+// read from or written to such a store; the commands say so and exit 2.
+class StoreDamaged : public StoreError {
+ public:
+  using StoreError::StoreError;
+};
+
+// How a file is opened: read_write creates it when absent; read_only never writes (nor creates),
+// so that reading works on a file this process may not write.
+enum class OpenMode { read_write, read_only };
+
 class Database {
  public:
-  // Opens (creating if absent) the file; busy_timeout is how long a statement waits for another
-  // connection's lock before failing with SQLITE_BUSY.
-  Database(const std::string& path, std::chrono::milliseconds busy_timeout);
+  // Opens the file; busy_timeout is how long a statement waits for another connection's lock
+  // before failing with SQLITE_BUSY.
+  Database(const std::string& path, std::chrono::milliseconds busy_timeout, OpenMode mode = OpenMode::read_write);
 
   sqlite3* handle() const { return db_.get(); }
   const std::string& path() const { return path_; }
@@ -34,7 +46,8 @@ class Database {
   std::int64_t last_insert_rowid() const { return sqlite3_last_insert_rowid(db_.get()); }
   int changes() const { return sqlite3_changes(db_.get()); }
 
-  // Throws StoreError "<path>: <what>: <sqlite message>" for result code rc.
+  // Throws StoreError "<path>: <what>: <sqlite message>" for result code rc (StoreDamaged when rc
+  // says the file is corrupt or not a database).
   [[noreturn]] void fail(std::string_view what, int rc) const;
 
  private:

@@ -96,15 +96,45 @@ CREATE TABLE IF NOT EXISTS campaign_mesh_checks (
 CREATE INDEX IF NOT EXISTS campaign_mesh_checks_by_run ON campaign_mesh_checks(run_id);
 )sql";
 
+// SQLite's structural check of every page of every table and index (not the slower cross-check of
+// indexes against their tables that integrity_check adds): a page overwritten with anything else
+// shows as a malformed b-tree. A store that fails it is refused rather than read or extended.
+void refuse_if_damaged(Database& db) {
+  Statement check(db, "PRAGMA quick_check(5)");  // at most 5 problems are listed
+  std::string problems;
+  while (check.step()) {
+    const std::string row = check.column_text(0);
+    if (row != "ok") problems += (problems.empty() ? "" : "; ") + row;
+  }
+  if (!problems.empty())
+    throw StoreDamaged(db.path() + ": the store is damaged (PRAGMA quick_check: " + problems +
+                       "); nothing was read or written: restore it from a copy or move it aside");
+}
+
 }  // namespace
 
-RunStore::RunStore(const std::string& path, std::chrono::milliseconds busy_timeout) : db_(path, busy_timeout) {
+RunStore::RunStore(const std::string& path, std::chrono::milliseconds busy_timeout, OpenMode mode)
+    : db_(path, busy_timeout, mode) {
+  refuse_if_damaged(db_);
+  if (mode == OpenMode::read_only) {
+    Statement version(db_, "PRAGMA user_version");
+    const std::int64_t found = version.step() ? version.column_int(0) : 0;
+    if (found != schema_version)
+      throw StoreError(path + ": " +
+                       (found == 0 ? std::string("not an hvi store (it has no schema)")
+                                   : "database schema version " + std::to_string(found) + ", this hvi reads " +
+                                         std::to_string(schema_version) +
+                                         (found < schema_version ? " (a command that writes, hvi campaign or hvi "
+                                                                   "serve, migrates it)"
+                                                                 : "")));
+    return;
+  }
   db_.exec_script("PRAGMA foreign_keys = ON; PRAGMA synchronous = FULL;");
   {
     Statement journal(db_, "PRAGMA journal_mode = WAL");
-    const std::string mode = journal.step() ? journal.column_text(0) : "";
-    if (mode != "wal" && mode != "memory")  // an in-memory database has no journal file to share
-      throw StoreError(path + ": cannot use the WAL journal (journal_mode is '" + mode + "')");
+    const std::string mode_name = journal.step() ? journal.column_text(0) : "";
+    if (mode_name != "wal" && mode_name != "memory")  // an in-memory database has no journal file to share
+      throw StoreError(path + ": cannot use the WAL journal (journal_mode is '" + mode_name + "')");
   }
   // Under the write lock, so two processes opening a new file create the schema once.
   Transaction tx(db_);
