@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "ballistic_limit_equations.hpp"
 #include "json_reader.hpp"
@@ -50,6 +51,45 @@ double shield_scene_mesh_mm(const json& shield) {
   if (!size.is_number() || !(size.get<double>() > 0 && size.get<double>() <= 50))
     throw ConfigError("shield.mesh.size_mm", "must be a number > 0 and <= 50 (got " + brief(size) + ")");
   return size.get<double>();
+}
+
+std::string format_km_s(double v) {
+  std::ostringstream text;
+  text << v;
+  return text.str();
+}
+
+// Every run the campaign can make must be a valid scene, refused now, naming its field, rather
+// than as runs in error once the campaign is under way. The rules give each velocity its own end
+// time and each diameter its own projectile mesh, so every velocity is checked at both bracket
+// ends (and at the finer mesh of the mesh check). The first velocity's problems that are not the
+// rules' are the shield's own ("shield.<field>"); what fails only at some velocity, or the end
+// time the end-time rule sets, names that velocity. The shield's classification must be on, or
+// no run has an outcome.
+void refuse_invalid_runs(const CampaignSpec& spec) {
+  const std::string scene_name = spec.shield.value("name", spec.name);
+  std::vector<MeshRule> meshes = {spec.mesh_rule};
+  if (spec.mesh_check) meshes.push_back(finer_mesh(spec.mesh_rule));
+  for (std::size_t i = 0; i < spec.velocities_km_s.size(); ++i) {
+    const double v = spec.velocities_km_s[i];
+    for (const MeshRule& mesh : meshes) {
+      for (const double d : {spec.d_lo_mm, spec.d_hi_mm}) {
+        try {
+          const Scene scene = scene_from_json(campaign_run_scene(spec, v, d, mesh), scene_name);
+          if (!scene.classify.enabled) throw ConfigError("classify.enabled", "must be true for a campaign shield");
+        } catch (const ConfigError& e) {
+          if (i == 0 && e.field != "time.end_us")
+            throw ConfigError(e.field.empty() ? "shield" : "shield." + e.field, e.reason);
+          const char* rule = e.field == "time.end_us"
+                                 ? " (set by the end-time rule: standoff / (transit_speed_fraction V) + end_us)"
+                                 : "";
+          throw ConfigError(
+              element_path("velocities_km_s", i),
+              "at " + format_km_s(v) + " km/s its runs would be refused: shield." + e.field + rule + " " + e.reason);
+        }
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -115,15 +155,7 @@ CampaignSpec campaign_from_json(const json& doc, const std::string& base_dir, co
   spec.transit_speed_fraction = r.number("transit_speed_fraction", 0.5, gt_le(0.0, 1.0));
   r.finish();
 
-  // The shield must be a valid shield scene on its own: refuse it now, naming its field, rather
-  // than as the first run's error. Its classification must be on, or no run has an outcome.
-  try {
-    const Scene scene = scene_from_json(campaign_run_scene(spec, spec.velocities_km_s.front(), spec.d_lo_mm),
-                                        spec.shield.value("name", spec.name));
-    if (!scene.classify.enabled) throw ConfigError("classify.enabled", "must be true for a campaign shield");
-  } catch (const ConfigError& e) {
-    throw ConfigError(e.field.empty() ? "shield" : "shield." + e.field, e.reason);
-  }
+  refuse_invalid_runs(spec);
   return spec;
 }
 
