@@ -22,11 +22,12 @@ find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
 
 # The ground floor: utilities every library and command may use (escaping, atomic writes, the
-# parallel loop, tables, where configs and reference data live). It depends on nothing of ours.
+# parallel loop, tables, where configs and reference data live, the one JSON document reader and
+# the bad-input error). It depends on nothing of ours.
 file(GLOB HVI_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/common/*.cpp)
 add_library(hvi_common STATIC ${HVI_COMMON_SOURCES})
 target_include_directories(hvi_common PUBLIC ${CMAKE_SOURCE_DIR}/common)
-target_link_libraries(hvi_common PUBLIC Threads::Threads)
+target_link_libraries(hvi_common PUBLIC nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(hvi_common PUBLIC
   HVI_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs"
   HVI_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/reference")
@@ -62,7 +63,7 @@ target_link_libraries(hvi_campaign PUBLIC hvi_solver hvi_db)
 file(GLOB HVI_DB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/db/*.cpp)
 add_library(hvi_db STATIC ${HVI_DB_SOURCES})
 target_include_directories(hvi_db PUBLIC ${CMAKE_SOURCE_DIR}/db)
-target_link_libraries(hvi_db PUBLIC nlohmann_json::nlohmann_json SQLite::SQLite3)
+target_link_libraries(hvi_db PUBLIC hvi_common nlohmann_json::nlohmann_json SQLite::SQLite3)
 
 # Studies: mesh convergence with Richardson estimates, parametric sweeps, the stability cases and
 # the report that collects them (issue 6); also the Piekutowski reference rows and their validation

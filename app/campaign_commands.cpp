@@ -2,13 +2,16 @@
 // store, and print the stored curves.
 #include "campaign_commands.hpp"
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "atomic_write.hpp"
@@ -16,6 +19,7 @@
 #include "campaign_runner.hpp"
 #include "campaign_spec.hpp"
 #include "cli_options.hpp"
+#include "run_cost.hpp"
 #include "run_store.hpp"
 #include "solver_build.hpp"
 
@@ -34,10 +38,15 @@ const char* const campaign_help =
     "bracket ends d_no_fail and d_fail at half the shield mesh (projectile by the same rule) and\n"
     "shows per velocity their outcomes there and mesh_sensitive (an end's verdict changed: d_c moves\n"
     "with the mesh by at least the bracket); its runs are stored and reused like the others.\n"
+    "Every velocity is checked before the first run (a bad one is refused, naming it, exit 2), and the\n"
+    "campaign is refused when its --jobs largest runs at once would exceed this machine's memory by\n"
+    "their estimate, unless --force; --estimate prints the campaign's cost estimate as JSON and exits.\n"
     "Ctrl-C stops the running solves and leaves the campaign cancelled (run the command again to\n"
-    "resume). Exit status: 0 done, 1 error or cancelled, 2 bad input.\n"
+    "resume). Exit status: 0 done, 1 error or cancelled, 2 bad input or a damaged store.\n"
     "ble: prints a stored campaign's curve (--campaign ID, default the latest) as a table, or as\n"
-    "JSON with --json; --svg FILE writes the plot. Exit status 0, 2 when there is no such campaign.\n";
+    "JSON with --json; --svg FILE writes the plot. It only reads: the store is opened read-only, so a\n"
+    "file this user cannot write is read. Exit status 0, 2 when there is no such campaign or the store\n"
+    "is damaged.\n";
 
 namespace {
 
@@ -55,7 +64,7 @@ int command_campaign(const std::vector<std::string>& args) {
   std::string path, db = "hvi.db", out_dir;
   std::vector<std::string> overrides;
   int jobs = 0;
-  bool mesh_check = false;
+  bool mesh_check = false, force = false, estimate = false;
   CampaignSpec spec;
   try {
     OptionCursor o(args, "campaign");
@@ -65,6 +74,8 @@ int command_campaign(const std::vector<std::string>& args) {
       else if (o.is("--set")) overrides.push_back(o.value());
       else if (o.is("--out")) out_dir = o.value();
       else if (o.is_flag("--mesh-check")) mesh_check = true;
+      else if (o.is_flag("--force")) force = true;
+      else if (o.is_flag("--estimate")) estimate = true;
       else if (o.is_option()) o.unknown();
       else if (path.empty()) path = o.arg();
       else throw ConfigError(o.arg(), "unexpected argument (one campaign file)");
@@ -74,6 +85,18 @@ int command_campaign(const std::vector<std::string>& args) {
     // The flag is the document's field, so a campaign asked for either way is the same campaign.
     if (mesh_check) overrides.push_back("mesh_check=true");
     spec = load_campaign(path, overrides);
+    // Velocities run at once, each one run at a time: their largest runs side by side.
+    const CampaignCost cost = estimate_campaign_cost(spec);
+    if (estimate) {
+      std::cout << to_json(cost).dump(2) << std::endl;
+      return exit_ok;
+    }
+    const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    const double at_once = std::min<double>(jobs > 0 ? jobs : cores, spec.velocities_km_s.size());
+    if (const auto too_big = beyond_machine_memory(at_once * cost.run_memory_bytes); too_big && !force)
+      throw ConfigError(path, "the campaign's " + std::to_string(static_cast<int>(at_once)) +
+                                  " runs at once (--jobs) " + *too_big + " by its estimate (" + describe(cost) +
+                                  "); make the shield mesh coarser, lower --jobs, or pass --force");
     if (out_dir.empty()) out_dir = (fs::path("out") / "campaign" / spec.name).string();
   } catch (const ConfigError& e) {
     std::cerr << "hvi: error: " << e.what() << "\n";
@@ -128,6 +151,9 @@ int command_campaign(const std::vector<std::string>& args) {
               << (curve.error.empty() ? std::string() : ": " + curve.error)
               << (state == CampaignState::cancelled ? " (run the same command again to resume)" : "") << "\n";
     return exit_failed;
+  } catch (const StoreDamaged& e) {
+    std::cerr << "hvi: error: " << e.what() << "\n";
+    return exit_bad_input;
   } catch (const std::exception& e) {
     std::cerr << "hvi: error: " << e.what() << "\n";
     return exit_failed;
@@ -154,7 +180,7 @@ int command_ble(const std::vector<std::string>& args) {
     return exit_bad_input;
   }
   try {
-    RunStore store(db);
+    RunStore store(db, std::chrono::seconds(30), OpenMode::read_only);  // ble only reads
     if (campaign == 0) {
       const auto all = store.list_campaigns();
       if (all.empty()) {
@@ -171,6 +197,9 @@ int command_ble(const std::vector<std::string>& args) {
     if (as_json) std::cout << to_json(curve).dump(2) << std::endl;
     else std::cout << ble_table(curve);
     return exit_ok;
+  } catch (const StoreDamaged& e) {
+    std::cerr << "hvi: error: " << e.what() << "\n";
+    return exit_bad_input;
   } catch (const std::exception& e) {
     std::cerr << "hvi: error: " << e.what() << "\n";
     return exit_failed;

@@ -65,6 +65,16 @@ class OptionCursor {
           name, "must be a number of seconds in (0, " + std::to_string(static_cast<long>(hi)) + "] (got " + text + ")");
     return x;
   }
+  // A positive number, scientific notation welcome ("2e11"), at most hi.
+  double positive_number(double hi) {
+    const std::string name = option_name();
+    const std::string text = value();
+    char* end = nullptr;
+    const double x = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !(x > 0) || x > hi)
+      throw ConfigError(name, "must be a number in (0, " + std::to_string(hi) + "] (got " + text + ")");
+    return x;
+  }
   [[noreturn]] void unknown() const { throw ConfigError(arg(), "unknown option for hvi " + command_); }
   bool is_option() const { return arg().size() > 1 && arg()[0] == '-'; }
 

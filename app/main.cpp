@@ -11,6 +11,7 @@
 #include "campaign_commands.hpp"
 #include "cli_options.hpp"
 #include "config_error.hpp"
+#include "run_cost.hpp"
 #include "run_result_json.hpp"
 #include "scene_io.hpp"
 #include "serve.hpp"
@@ -26,11 +27,12 @@ namespace fs = std::filesystem;
 constexpr int exit_ok = 0, exit_run_error = 1, exit_bad_input = 2;
 
 const char* const usage =
-    "usage: hvi run SCENE.json [--set key.path=value ...] [--out DIR] [--json]\n"
+    "usage: hvi run SCENE.json [--set key.path=value ...] [--out DIR] [--json] [--estimate] [--force]\n"
     "       hvi campaign CAMPAIGN.json [--db FILE] [--jobs N] [--set key.path=value ...] [--out DIR]\n"
-    "                    [--mesh-check]\n"
+    "                    [--mesh-check] [--force] [--estimate]\n"
     "       hvi ble [--db FILE] [--campaign ID] [--json] [--svg FILE]\n"
     "       hvi serve [--db FILE] [--host 127.0.0.1] [--port 8080] [--workers N] [--token T]\n"
+    "                 [--max-run-cost N] [--max-campaign-cost N] [--max-run-memory-mb MB]\n"
     "       hvi validate piekutowski [--jobs N] [--out DIR] [--set key.path=value ...] [--json]\n"
     "       hvi validate whipple [--jobs N] [--limit K] [--every M] [--db FILE] [--out DIR] [--set ...] [--json]\n"
     "       hvi study convergence|sweep|critical|stability|report ... (hvi study --help)\n"
@@ -40,13 +42,18 @@ const char* const usage =
     "dotted path (value read as JSON if it parses, else as a string); --out DIR (default\n"
     "out/<scene name>) receives summary.json, scene.json and, if output.hdf5, run.h5 (+ .xdmf), if output.pictures, "
     "section_*.svg; --json prints\n"
-    "the result as one JSON object on stdout. Exit status: 0 ok, 1 run error, 2 bad input.\n";
+    "the result as one JSON object on stdout. Before anything is written the run's cost is estimated\n"
+    "from the scene (elements, a bound on particles, steps, memory: docs/scene-format.md, \"Cost\");\n"
+    "--estimate prints it as JSON and exits, and a run whose memory estimate exceeds this machine's\n"
+    "memory is refused unless --force. Exit status: 0 ok, 1 run error, 2 bad input.\n";
 
 struct RunArgs {
   std::string scene_path;
   std::vector<std::string> overrides;
   std::string out_dir;
   bool json = false;
+  bool estimate = false;  // print the cost estimate and stop
+  bool force = false;  // run even when the memory estimate exceeds the machine's
 };
 
 // Throws ConfigError for an unknown option or a missing value: bad input, exit 2.
@@ -57,6 +64,8 @@ RunArgs parse_run_args(const std::vector<std::string>& args) {
     if (o.is("--set")) parsed.overrides.push_back(o.value());
     else if (o.is("--out")) parsed.out_dir = o.non_empty_value();
     else if (o.is_flag("--json")) parsed.json = true;
+    else if (o.is_flag("--estimate")) parsed.estimate = true;
+    else if (o.is_flag("--force")) parsed.force = true;
     else if (o.is_option()) o.unknown();
     else if (parsed.scene_path.empty()) parsed.scene_path = o.arg();
     else throw hvi::ConfigError(o.arg(), "unexpected argument (one scene file per run)");
@@ -114,6 +123,14 @@ int command_run(const std::vector<std::string>& args) {
     resolved = hvi::resolved_scene_json(parsed.scene_path, parsed.overrides);
     scene = hvi::scene_from_json(resolved, fs::path(parsed.scene_path).stem().string());
     scene.source_path = parsed.scene_path;
+    const hvi::RunCost cost = hvi::estimate_run_cost(scene);
+    if (parsed.estimate) {
+      std::cout << hvi::to_json(cost).dump(2) << std::endl;
+      return exit_ok;
+    }
+    if (const auto too_big = hvi::beyond_machine_memory(cost.memory_bytes); too_big && !parsed.force)
+      throw hvi::ConfigError(parsed.scene_path, "the run " + *too_big + " by its estimate (" + hvi::describe(cost) +
+                                                    "); make the mesh coarser or the parts smaller, or pass --force");
     out_dir = parsed.out_dir.empty() ? fs::path("out") / scene.name : fs::path(parsed.out_dir);
     std::error_code ec;
     fs::create_directories(out_dir, ec);

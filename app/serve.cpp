@@ -15,6 +15,7 @@
 #include "cli_options.hpp"
 #include "http_api.hpp"
 #include "http_server.hpp"
+#include "run_cost.hpp"
 #include "run_store.hpp"
 #include "server_lock.hpp"
 #include "work_scheduler.hpp"
@@ -28,7 +29,11 @@ const char* const serve_help =
     "(default 8080; 0 picks a free one), and prints the address on stdout. --workers N (default 2)\n"
     "items run at once, each campaign on cores/N solver threads. --token T: POST and DELETE need\n"
     "'Authorization: Bearer T'. One server per store file. SIGINT/SIGTERM stop it; running work\n"
-    "resumes on the next start.\n";
+    "resumes on the next start.\n"
+    "Every run and campaign is estimated before it is queued (docs/scene-format.md, \"Cost\") and refused\n"
+    "with 422 above the budget: --max-run-cost N element-steps per run (default 1e10, about 1 h of one\n"
+    "core), --max-campaign-cost N element-steps per campaign (default 2e11), --max-run-memory-mb MB per\n"
+    "run (default 4096).\n";
 
 namespace {
 
@@ -40,6 +45,7 @@ struct ServeArgs {
   int port = 8080;
   int workers = 2;
   std::string token;
+  CostBudget budget;
 };
 
 ServeArgs parse_serve_args(const std::vector<std::string>& args) {
@@ -51,6 +57,9 @@ ServeArgs parse_serve_args(const std::vector<std::string>& args) {
     else if (o.is("--port")) parsed.port = o.integer_in(0, 65535);
     else if (o.is("--workers")) parsed.workers = o.positive_int(64);
     else if (o.is("--token")) parsed.token = o.non_empty_value();
+    else if (o.is("--max-run-cost")) parsed.budget.max_run_element_steps = o.positive_number(1e18);
+    else if (o.is("--max-campaign-cost")) parsed.budget.max_campaign_element_steps = o.positive_number(1e18);
+    else if (o.is("--max-run-memory-mb")) parsed.budget.max_run_memory_bytes = o.positive_number(1e9) * 1e6;
     else if (o.is_option()) o.unknown();
     else throw ConfigError(o.arg(), "unexpected argument");
   }
@@ -103,7 +112,7 @@ int command_serve(const std::vector<std::string>& args) {
     scheduling.jobs_per_item = std::max(1, cores / parsed.workers);
     scheduling.log = log_line;
     server::WorkScheduler scheduler(scheduling);
-    server::HttpApi api(api_store, scheduler, server::ApiOptions{parsed.token});
+    server::HttpApi api(api_store, scheduler, server::ApiOptions{parsed.token, parsed.budget});
     server::ListenOptions listening;
     listening.host = parsed.host;
     listening.port = parsed.port;
@@ -133,6 +142,9 @@ int command_serve(const std::vector<std::string>& args) {
     scheduler.stop();
     log_line("stopped; unfinished work resumes on the next start");
     return exit_ok;
+  } catch (const StoreDamaged& e) {
+    std::cerr << "hvi: error: " << e.what() << "\n";
+    return exit_bad_input;
   } catch (const std::exception& e) {
     std::cerr << "hvi: error: " << e.what() << "\n";
     return exit_failed;

@@ -101,8 +101,7 @@ json real_shot_scene(const json& whipple, const RealShot& shot) {
       "Real shot " + shot.shot_id + " of " + shot.source + " (reference/whipple_experiments_dev.csv)";
   // The projectile: the scene's material model with the shot's density.
   const json& named = scene["projectile"]["material"];
-  json material =
-      named.is_string() ? load_json_file(material_path(named.get<std::string>(), "projectile.material")) : named;
+  json material = named.is_string() ? material_document(named.get<std::string>(), "projectile.material") : named;
   material["name"] = shot.projectile_material + " (AA6061-T6 model, shot density)";
   material["density_kg_m3"] = shot.projectile_density_g_cm3 * 1000.0;
   scene["projectile"]["material"] = material;

@@ -18,7 +18,7 @@ void inline_materials(json& value) {
       if (key == "material" && item.is_string()) {
         const std::string name = item.get<std::string>();
         try {
-          json material = load_json_file(material_path(name));
+          json material = material_document(name);
           if (!material.is_object()) continue;  // refused by validation, by name, as before
           if (!material.contains("name")) material["name"] = name;
           item = std::move(material);

@@ -50,7 +50,7 @@ std::int64_t RunStore::find_or_create_campaign(const std::string& name, const js
   Transaction tx(db_);  // BEGIN IMMEDIATE: the write lock is held from the search to the insert
   Statement select(db_, "SELECT id, spec_json FROM campaigns ORDER BY id");
   while (select.step()) {
-    if (input_hash(json::parse(select.column_text(1))) != hash) continue;
+    if (input_hash(parse_column(select, 1, "campaigns.spec_json")) != hash) continue;
     const std::int64_t id = select.column_int(0);
     Statement other(db_,
                     "SELECT 1 FROM campaign_runs c JOIN runs r ON r.id = c.run_id "

@@ -1,5 +1,7 @@
 #include "store_rows.hpp"
 
+#include "json_document.hpp"
+
 namespace hvi::store_rows {
 
 using nlohmann::json;
@@ -9,9 +11,10 @@ std::string dump(const json& value) { return value.dump(-1, ' ', false, json::er
 json parse_column(const Statement& row, int column, std::string_view what) {
   if (row.is_null(column)) return nullptr;
   try {
-    return json::parse(row.column_text(column));
-  } catch (const json::parse_error& e) {
-    throw StoreError("stored " + std::string(what) + " is not JSON: " + e.what());
+    return parse_json_document(row.column_text(column));
+  } catch (const ConfigError& e) {
+    // The store wrote this column as JSON itself: text that does not read back is damage.
+    throw StoreDamaged("stored " + std::string(what) + " does not read as JSON: " + e.what());
   }
 }
 

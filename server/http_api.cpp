@@ -201,7 +201,7 @@ ApiResponse HttpApi::list_campaigns() {
 }
 
 ApiResponse HttpApi::submit_campaign(const ApiRequest& r) {
-  const CampaignSpec spec = campaign_request(r.body);
+  const CampaignSpec spec = campaign_request(r.body, options_.budget);
   std::int64_t id = 0;
   CampaignState state{};
   {
@@ -242,7 +242,7 @@ ApiResponse HttpApi::get_ble(const std::string& id, bool as_svg) {
 }
 
 ApiResponse HttpApi::submit_run(const ApiRequest& r) {
-  const json scene = run_request(r.body);
+  const json scene = run_request(r.body, options_.budget);
   const RunSubmission submitted = scheduler_.submit_run(scene);
   const std::string url = "/api/runs/" + std::to_string(submitted.request.id);
   ApiResponse response = json_response(202, {{"id", submitted.request.id},

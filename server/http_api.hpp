@@ -2,13 +2,15 @@
 // The HTTP API (SPEC §7; docs/http-api.md) as a function from request to response, apart from the
 // socket: routing, the bearer token, validation and the JSON answers. Every failure becomes a JSON
 // error {"error", "field"} with its status — 400 bad input, 401 no token, 404 unknown path or id,
-// 405 wrong method, 500/503 internal or store failure — and never an exception.
+// 405 wrong method, 422 work above the cost budget, 500/503 internal or store failure — and never an
+// exception.
 #include <map>
 #include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "run_cost.hpp"
 #include "run_store.hpp"
 #include "work_scheduler.hpp"
 
@@ -31,6 +33,7 @@ struct ApiResponse {
 
 struct ApiOptions {
   std::string token;  // when set, POST and DELETE need "Authorization: Bearer <token>"
+  CostBudget budget;  // runs and campaigns estimated above it are refused (422)
 };
 
 class HttpApi {

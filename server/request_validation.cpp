@@ -1,11 +1,12 @@
 #include "request_validation.hpp"
 
-#include <algorithm>
 #include <filesystem>
+#include <optional>
 
 #include "api_error.hpp"
 #include "config_error.hpp"
-#include "material_io.hpp"  // config_dir
+#include "data_dirs.hpp"  // config_file
+#include "json_document.hpp"
 #include "scene_io.hpp"
 
 namespace hvi::server {
@@ -14,97 +15,76 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// The deepest [ / { nesting of JSON text, strings skipped; counted on the text so that a hostile
-// body is refused before a parser or a recursive walk ever sees it.
-int nesting_depth(std::string_view text) {
-  int depth = 0, deepest = 0;
-  bool in_string = false, escaped = false;
-  for (const char c : text) {
-    if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
-      deepest = std::max(deepest, ++depth);
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-  return deepest;
-}
-
 // A short quote of client text for a message (the body is JSON-escaped when sent).
 std::string quoted(const std::string& text) {
   constexpr std::size_t limit = 80;
   return "'" + (text.size() > limit ? text.substr(0, limit) + "..." : text) + "'";
 }
 
-// Where a shield path given over HTTP may point: see campaign_request.
+ApiError bad_field(const ConfigError& e) { return ApiError(400, e.field.empty() ? "body" : e.field, e.what()); }
+
+// Where a shield path given over HTTP may point: see campaign_request. Resolved by config_file, so a
+// link is followed before the check and the messages show only the client's own text.
 fs::path shield_file(const std::string& text) {
-  std::error_code ec;
-  const fs::path configs = fs::weakly_canonical(config_dir(), ec);
-  if (ec)
-    throw ApiError(400, "shield", "this server has no configs folder to read shield files from; send the scene inline");
   if (text.empty() || text.find('\0') != std::string::npos || fs::path(text).is_absolute())
     throw ApiError(
         400, "shield",
         "a shield path must be relative to the server's configs/campaigns folder (got " + quoted(text) + ")");
-  const fs::path resolved = fs::weakly_canonical(configs / "campaigns" / text, ec);
-  const fs::path inside = resolved.lexically_relative(configs);
-  if (ec || inside.empty() || *inside.begin() == "..")
-    throw ApiError(400, "shield",
-                   "a shield path must stay inside the server's configs folder (got " + quoted(text) + ")");
-  if (!fs::is_regular_file(resolved, ec))
+  std::optional<fs::path> resolved;
+  try {
+    resolved = config_file(fs::path("campaigns") / text, "shield");
+  } catch (const ConfigError& e) {
+    throw bad_field(e);
+  }
+  std::error_code ec;
+  if (!resolved || !fs::is_regular_file(*resolved, ec))
     throw ApiError(400, "shield", "no scene file " + quoted(text) + " in the server's configs");
-  return resolved;
+  return *resolved;
 }
-
-ApiError bad_field(const ConfigError& e) { return ApiError(400, e.field.empty() ? "body" : e.field, e.what()); }
 
 }  // namespace
 
 json parse_json_body(std::string_view body) {
   if (body.empty()) throw ApiError(400, "body", "the request body is empty (a JSON object is expected)");
-  if (nesting_depth(body) > max_body_nesting)
-    throw ApiError(400, "body", "JSON nested deeper than " + std::to_string(max_body_nesting) + " levels");
   try {
-    return json::parse(body);
-  } catch (const json::exception& e) {
-    // e.what() reads "[json.exception.parse_error.101] parse error at line 1, column 2: ...".
-    const std::string message = e.what();
-    const std::size_t start = message.find("] ");
-    throw ApiError(400, "body",
-                   "malformed JSON: " + (start == std::string::npos ? message : message.substr(start + 2)));
+    return parse_json_document(body);  // the one reader: size, nesting and duplicate keys refused
+  } catch (const ConfigError& e) {
+    throw bad_field(e);  // a key given twice is named by its path, anything else is the body's
   }
 }
 
-CampaignSpec campaign_request(std::string_view body) {
+CampaignSpec campaign_request(std::string_view body, const CostBudget& budget) {
   json doc = parse_json_body(body);
   std::string shield_path;
   if (doc.is_object() && doc.contains("shield") && doc["shield"].is_string()) {
     shield_path = shield_file(doc["shield"].get<std::string>()).string();
     doc["shield"] = shield_path;
   }
+  CampaignSpec spec;
   try {
-    return campaign_from_json(doc, "", "campaign");
+    spec = campaign_from_json(doc, "", "campaign");
   } catch (const ConfigError& e) {
     // A shield file that is itself bad is reported against the field that named it, not the
     // server's file path.
     if (!shield_path.empty() && e.field == shield_path) throw ApiError(400, "shield", "shield: " + e.reason);
     throw bad_field(e);
   }
+  if (const std::optional<ConfigError> over = over_budget(estimate_campaign_cost(spec), budget))
+    throw ApiError(422, over->field, over->what());
+  return spec;
 }
 
-json run_request(std::string_view body) {
+json run_request(std::string_view body, const CostBudget& budget) {
   json scene = parse_json_body(body);
   if (!scene.is_object()) throw ApiError(400, "body", "a scene must be a JSON object");
+  Scene validated;
   try {
-    scene_from_json(scene);
+    validated = scene_from_json(scene);
   } catch (const ConfigError& e) {
     throw bad_field(e);
   }
+  if (const std::optional<ConfigError> over = over_budget(estimate_run_cost(validated), budget))
+    throw ApiError(422, over->field, over->what());
   return scene;
 }
 

@@ -10,26 +10,26 @@
 #include <nlohmann/json.hpp>
 
 #include "campaign_spec.hpp"
+#include "run_cost.hpp"
 
 namespace hvi::server {
 
-// Deepest nesting a body may have: far beyond any scene or campaign, far below what recursive JSON
-// code (validation messages, hashing) could not handle.
-constexpr int max_body_nesting = 64;
-
-// The body as JSON: 400 (field "body") when it is empty, not JSON, nested too deep or holds a number
-// no double holds.
+// The body as JSON, read by the one document reader (json_document.hpp): 400 (field "body") when it
+// is empty, not JSON, larger than max_json_bytes, nested deeper than max_json_nesting (64) or holds
+// a number no double holds; 400 naming the key's path when it gives a key twice in one object.
 nlohmann::json parse_json_body(std::string_view body);
 
 // A campaign document (docs/campaign-format.md), validated as `hvi campaign` validates a file. A
 // shield given by path is read from the server's configs: it resolves against
 // <configs>/campaigns (as the stock campaign files' "../scenes/x.json" do) and must stay inside
 // <configs>; an absolute path or one that leaves it is refused (field "shield").
-CampaignSpec campaign_request(std::string_view body);
+// Then its cost is estimated (run_cost.hpp): a campaign above `budget` is refused with 422 naming
+// the field to change and giving the estimate.
+CampaignSpec campaign_request(std::string_view body, const CostBudget& budget = {});
 
 // A scene (docs/scene-format.md), validated as `hvi run` validates a file; returns it as the run's
-// resolved input.
-nlohmann::json run_request(std::string_view body);
+// resolved input. A run whose cost estimate exceeds `budget` is refused with 422 (as above).
+nlohmann::json run_request(std::string_view body, const CostBudget& budget = {});
 
 // An id in a path: a positive decimal integer written without sign or leading zeros, else nullopt
 // (the caller answers 404: no such resource, whatever the segment says).

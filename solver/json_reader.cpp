@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 
 namespace hvi {
@@ -45,21 +43,6 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 }
 
 }  // namespace
-
-json load_json_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path, "is a directory, not a file");
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, "cannot open file");
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    // e.what() reads "[json.exception.parse_error.101] parse error at line 2, column 7: ...".
-    std::string message = e.what();
-    const std::size_t start = message.find("] ");
-    throw ConfigError(path, "invalid JSON: " + (start == std::string::npos ? message : message.substr(start + 2)));
-  }
-}
 
 std::string Range::describe() const {
   return "must be " + bound(lo_open ? ">" : ">=", lo, lo_label) + " and " + bound(hi_open ? "<" : "<=", hi, hi_label);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "config_error.hpp"
+#include "json_document.hpp"  // load_json_file, parse_json_document: the one reader of documents
 
 namespace hvi {
 
@@ -28,10 +29,6 @@ struct Range {
 inline Range gt_le(double lo, double hi) { return {lo, hi, true, false}; }  // (lo, hi]
 inline Range ge_le(double lo, double hi) { return {lo, hi, false, false}; }  // [lo, hi]
 inline Range gt_lt(double lo, double hi) { return {lo, hi, true, true}; }  // (lo, hi)
-
-// Reads and parses a JSON file; a missing, unreadable or malformed file is a ConfigError whose
-// field is the file path.
-nlohmann::json load_json_file(const std::string& path);
 
 // A name that is safe as a file stem or directory name: 1-100 letters, digits, '.', '_', '-', not
 // starting with '.' (so it cannot climb out of configs/materials or out/).

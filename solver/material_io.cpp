@@ -1,6 +1,7 @@
 #include "material_io.hpp"
 
 #include <filesystem>
+#include <optional>
 
 #include "json_reader.hpp"
 
@@ -8,11 +9,31 @@ namespace hvi {
 
 using nlohmann::json;
 
+namespace {
+
+// How messages show a material's file: relative to the configs folder, as the scene names it.
+std::string shown_file(const std::string& name) { return "materials/" + name + ".json"; }
+
+}  // namespace
+
 std::string material_path(const std::string& name, const std::string& field) {
   if (!is_plain_name(name))
     throw ConfigError(field,
                       "material name must be a file stem: 1-100 letters, digits, '.', '_', '-' (got \"" + name + "\")");
-  return (std::filesystem::path(config_dir()) / "materials" / (name + ".json")).string();
+  const std::optional<std::filesystem::path> file = config_file(shown_file(name), field);
+  if (!file)
+    throw ConfigError(field,
+                      "unknown material \"" + name + "\" (no file " + shown_file(name) + " in the configs folder)");
+  return file->string();
+}
+
+json material_document(const std::string& name, const std::string& field) {
+  const std::string path = material_path(name, field);
+  try {
+    return load_json_file(path);
+  } catch (const ConfigError& e) {
+    throw ConfigError(field, shown_file(name) + ": " + e.reason);  // e.field is the absolute path
+  }
 }
 
 Material material_from_json(const json& object, const std::string& field) {
@@ -63,23 +84,13 @@ Material material_from_json(const json& object, const std::string& field) {
 }
 
 Material load_material(const std::string& name, const std::string& field) {
-  const std::string path = material_path(name, field);
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    throw ConfigError(field, "unknown material \"" + name + "\" (no file " + path + ")");
-  const json object = [&] {
-    try {
-      return load_json_file(path);
-    } catch (const ConfigError& e) {
-      throw ConfigError(field, e.what());  // "<path>: invalid JSON: ..."
-    }
-  }();
+  const json object = material_document(name, field);
   try {
     Material m = material_from_json(object, field);
     if (!object.contains("name")) m.name = name;
     return m;
   } catch (const ConfigError& e) {
-    throw ConfigError(e.field, e.reason + " (in " + path + ")");
+    throw ConfigError(e.field, e.reason + " (in " + shown_file(name) + ")");
   }
 }
 

@@ -10,8 +10,13 @@
 
 namespace hvi {
 
-// <config_dir>/materials/<name>.json. The name must be a plain file stem (no path separators).
+// The file of a named material, <config_dir>/materials/<name>.json resolved (config_file): the name
+// must be a plain file stem, the file must exist and, after links, lie inside the configs folder.
+// Errors name `field` and show the file as "materials/<name>.json", never an absolute path.
 std::string material_path(const std::string& name, const std::string& field = "material");
+
+// The JSON of a named material file (material_path, read by load_json_file); errors as above.
+nlohmann::json material_document(const std::string& name, const std::string& field = "material");
 
 // Validates one material object; error fields are below `field` ("projectile.material.poisson_ratio").
 Material material_from_json(const nlohmann::json& object, const std::string& field);

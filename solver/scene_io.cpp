@@ -55,11 +55,18 @@ std::vector<PathStep> parse_override_path(const std::string& path) {
 }
 
 // The value of "--set key=value": JSON when it parses (numbers, booleans, arrays, objects, quoted
-// strings), else the raw text as a string (SPEC §8). A number too large for a double ("1e999")
-// fails to parse as JSON; it is refused here instead of quietly becoming a string.
+// strings), else the raw text as a string (SPEC §8). JSON is read by the one document reader, so a
+// value nested too deep or giving a key twice is refused, not taken. A number too large for a
+// double ("1e999") fails to parse as JSON; it is refused here instead of quietly becoming a string.
 json parse_override_value(const std::string& text, const std::string& field) {
-  json value = json::parse(text, nullptr, false);
-  if (!value.is_discarded()) return value;
+  if (json::accept(text)) {  // accept() builds nothing, so any depth is safe here
+    try {
+      return parse_json_document(text);
+    } catch (const ConfigError& e) {  // a duplicate key is named by its path below the --set key
+      if (e.field.empty()) throw ConfigError(field, e.reason);
+      throw ConfigError(e.field.front() == '[' ? field + e.field : child_path(field, e.field), e.reason);
+    }
+  }
   char* end = nullptr;
   const double x = std::strtod(text.c_str(), &end);
   if (!text.empty() && end == text.c_str() + text.size() && !std::isfinite(x))
@@ -257,12 +264,8 @@ void apply_override(json& root, const std::string& assignment) {
       // the named file, which the override then edits. The file itself is untouched, and the other
       // parts naming it keep it.
       const std::string name = node->get<std::string>();
-      const std::string file = material_path(name, at);
-      std::error_code ec;
-      if (!std::filesystem::exists(file, ec))
-        throw ConfigError(at, "unknown material \"" + name + "\" (no file " + file + ")");
-      *node = load_json_file(file);
-      if (!node->is_object()) throw ConfigError(at, file + ": a material file holds one object");
+      *node = material_document(name, at);
+      if (!node->is_object()) throw ConfigError(at, "materials/" + name + ".json: a material file holds one object");
       (*node)["name"] = name + " (edited)";  // what runs, pictures and stored inputs show
     }
     if (!node->is_object())
