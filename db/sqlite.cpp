@@ -1,5 +1,8 @@
 #include "sqlite.hpp"
 
+#include <cctype>
+#include <filesystem>
+
 namespace hvi {
 
 namespace {
@@ -9,14 +12,52 @@ bool is_damage(int rc) {
   return primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB;
 }
 
+// Whether a first read works: a read-only connection to a WAL file needs the file's -shm index,
+// which SQLite creates beside it, and fails with SQLITE_READONLY (or CANTOPEN) where it cannot.
+bool first_read_refused(sqlite3* db) {
+  sqlite3_stmt* stmt = nullptr;
+  int rc = sqlite3_prepare_v2(db, "PRAGMA schema_version", -1, &stmt, nullptr);
+  if (rc == SQLITE_OK) rc = sqlite3_step(stmt);
+  sqlite3_finalize(stmt);
+  const int primary = rc & 0xff;
+  return primary == SQLITE_READONLY || primary == SQLITE_CANTOPEN;
+}
+
+// "file:<path>?immutable=1", the path percent-encoded where a URI would read it otherwise.
+std::string immutable_uri(const std::string& path) {
+  std::string uri = "file:";
+  for (const unsigned char c : path) {
+    if (std::isalnum(c) || c == '/' || c == '.' || c == '-' || c == '_') {
+      uri += static_cast<char>(c);
+    } else {
+      static constexpr char digits[] = "0123456789ABCDEF";
+      uri += '%';
+      uri += digits[c >> 4];
+      uri += digits[c & 0xf];
+    }
+  }
+  return uri + "?immutable=1";
+}
+
 }  // namespace
 
 Database::Database(const std::string& path, std::chrono::milliseconds busy_timeout, OpenMode mode) : path_(path) {
   sqlite3* raw = nullptr;
   const int flags = (mode == OpenMode::read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) |
                     SQLITE_OPEN_FULLMUTEX;
-  const int rc = sqlite3_open_v2(path.c_str(), &raw, flags, nullptr);
+  int rc = sqlite3_open_v2(path.c_str(), &raw, flags, nullptr);
   db_.reset(raw);  // sqlite3_open_v2 hands back a handle even on failure; it must still be closed
+  // A store in a folder this process cannot write (a read-only mount, another user's folder), with
+  // no -wal file left beside it: every write is checkpointed into the file, so the file alone is the
+  // whole database, and SQLite reads it as immutable (no locks, no -shm index to create).
+  std::error_code ec;
+  if (rc == SQLITE_OK && mode == OpenMode::read_only && first_read_refused(raw) &&
+      !std::filesystem::exists(path + "-wal", ec)) {
+    db_.reset();
+    raw = nullptr;
+    rc = sqlite3_open_v2(immutable_uri(path).c_str(), &raw, flags | SQLITE_OPEN_URI, nullptr);
+    db_.reset(raw);
+  }
   if (rc != SQLITE_OK) {
     const std::string message = raw ? sqlite3_errmsg(raw) : sqlite3_errstr(rc);
     if (is_damage(rc)) throw StoreDamaged(path + ": cannot open database: " + message);

@@ -28,7 +28,8 @@ class StoreDamaged : public StoreError {
 };
 
 // How a file is opened: read_write creates it when absent; read_only never writes (nor creates),
-// so that reading works on a file this process may not write.
+// so that reading works on a file this process may not write, also in a folder it may not write
+// (then, with no -wal file beside it, the file is read as immutable: see sqlite.cpp).
 enum class OpenMode { read_write, read_only };
 
 class Database {

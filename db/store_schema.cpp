@@ -100,15 +100,23 @@ CREATE INDEX IF NOT EXISTS campaign_mesh_checks_by_run ON campaign_mesh_checks(r
 // indexes against their tables that integrity_check adds): a page overwritten with anything else
 // shows as a malformed b-tree. A store that fails it is refused rather than read or extended.
 void refuse_if_damaged(Database& db) {
-  Statement check(db, "PRAGMA quick_check(5)");  // at most 5 problems are listed
+  const std::string advice = "; nothing was read or written: restore it from a copy or move it aside";
   std::string problems;
-  while (check.step()) {
-    const std::string row = check.column_text(0);
-    if (row != "ok") problems += (problems.empty() ? "" : "; ") + row;
+  try {
+    Statement check(db, "PRAGMA quick_check(5)");  // at most 5 problems are listed
+    while (check.step()) {
+      std::string row = check.column_text(0);
+      if (row == "ok") continue;
+      // One line of plain text: SQLite's report spans lines, and a damaged page may lend it bytes.
+      for (char& c : row)
+        if (c < ' ' || c > '~') c = ' ';
+      problems += (problems.empty() ? "" : "; ") + row;
+    }
+  } catch (const StoreDamaged& e) {  // too damaged to check: not a database, or a malformed page
+    throw StoreDamaged(std::string(e.what()) + " (the store is damaged or is no database)" + advice);
   }
   if (!problems.empty())
-    throw StoreDamaged(db.path() + ": the store is damaged (PRAGMA quick_check: " + problems +
-                       "); nothing was read or written: restore it from a copy or move it aside");
+    throw StoreDamaged(db.path() + ": the store is damaged (PRAGMA quick_check: " + problems + ")" + advice);
 }
 
 }  // namespace
