@@ -93,7 +93,7 @@ target_link_libraries(hvi PRIVATE hvi_solver hvi_campaign hvi_db hvi_study hvi_s
 #   slow         the extreme stability cases, each bounded in wall time (also labelled stability).
 set(HVI_UNIT_TESTS test_sph test_material_point test_ble_equations test_bisection test_mesher test_config
                    test_penalty_contact test_section_svg test_measurements test_outcome
-                   test_failure_regularisation)
+                   test_failure_regularisation test_json_document)
 set(HVI_SLOW_TESTS test_stability)
 enable_testing()
 include(GoogleTest)
@@ -137,6 +137,8 @@ endif()
 
 # The server tests also talk HTTP themselves and read Chromium's PNG screenshots (zlib).
 target_link_libraries(test_server PRIVATE hvi_server PkgConfig::HTTPLIB ZLIB::ZLIB)
+# The cost tests call the server's request validation (the budget's 422).
+target_link_libraries(test_run_cost PRIVATE hvi_server)
 
 # Benchmarks print figures; they are not tests.
 file(GLOB HVI_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)

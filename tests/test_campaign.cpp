@@ -592,3 +592,37 @@ TEST(RunKey, InlineMaterialsParseToTheFilesDoubles) {
     EXPECT_EQ(bytes(a), bytes(b)) << by_name.parts[i].name;
   }
 }
+
+// Issue 14: only the first velocity's runs were checked; a later velocity whose end-time rule
+// broke time.end_us ran as errors, reported as anomalies, and the command exited 0. Every
+// velocity is now checked before the first run: exit 2, naming the velocity, nothing stored.
+TEST(CampaignSpec, EveryVelocityIsCheckedBeforeTheFirstRun) {
+  // The Whipple's 100 mm standoff at 0.001 km/s: 100 / (0.5 x 0.001) = 2e5 us > end_us's 1e5.
+  for (const auto& [velocities, field] :
+       std::vector<std::pair<std::string, std::string>>{{"velocities_km_s=[3,7,0.001]", "velocities_km_s[2]"},
+                                                        {"velocities_km_s=[0.001,3]", "velocities_km_s[0]"}}) {
+    try {
+      load_campaign(whipple_campaign, {velocities});
+      ADD_FAILURE() << velocities << ": accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field, field) << e.what();
+      EXPECT_NE(std::string(e.what()).find("shield.time.end_us (set by the end-time rule"), std::string::npos)
+          << e.what();
+    }
+  }
+  // A shield problem is still the shield's, named by its own field.
+  EXPECT_EQ(config_error_field({"velocities_km_s=[3,7]", "shield.target.radius_mm=-1"}), "shield.target.radius_mm");
+
+  const fs::path dir = scratch("late_velocity");
+  const fs::path db = dir / "hvi.db";
+  EXPECT_EQ(run_hvi({"campaign", whipple_campaign, "--db", db.string(), "--out", (dir / "out").string(), "--set",
+                     "velocities_km_s=[3,7,0.001]"},
+                    dir / "log"),
+            2);
+  EXPECT_FALSE(fs::exists(db));  // nothing run, nothing stored
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  std::ifstream err(dir / "log.err");
+  const std::string message((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  EXPECT_NE(message.find("velocities_km_s[2]: at 0.001 km/s"), std::string::npos) << message;
+  fs::remove_all(dir);
+}

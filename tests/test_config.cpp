@@ -2,10 +2,12 @@
 // input is refused with the field named, --set edits the raw JSON, and the CLI exits 2 on bad input
 // without writing anything.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -526,4 +528,103 @@ TEST(ConfigCli, VersionAndHelp) {
   o = run_hvi("help", dir);
   EXPECT_EQ(o.exit_status, 0);
   EXPECT_NE(o.stdout_text.find("hvi run SCENE.json"), std::string::npos);
+}
+
+// Issue 14: `hvi run` crashed (SIGSEGV, exit 139) on 60,000 nested arrays, blocked forever on a
+// FIFO and took the last of two equal keys. Each is now bad input: exit 2, one line, nothing written.
+TEST(ConfigCli, DeepJsonDuplicateKeysAndFifoExitTwoWithoutACrashOrAHang) {
+  TempDir dir;
+  const fs::path out = dir.path / "run_out";
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string deep_file = dir.write("deep.json", deep).string();
+  const auto refused = [&](const std::string& args, const std::string& reason) {
+    const Outcome o = run_hvi(args + " --out " + out.string(), dir);
+    EXPECT_EQ(o.exit_status, 2) << args;
+    EXPECT_EQ(count_lines(o.stderr_text), 1) << o.stderr_text;
+    EXPECT_NE(o.stderr_text.find(reason), std::string::npos) << o.stderr_text;
+    EXPECT_FALSE(fs::exists(out));
+  };
+  refused("run " + deep_file, "nested deeper than 64 levels");
+  refused("campaign " + deep_file + " --db " + (dir.path / "hvi.db").string(), "nested deeper than 64 levels");
+  EXPECT_FALSE(fs::exists(dir.path / "hvi.db"));
+  // --set values are read by the same reader (an argument holds at most 128 KiB: 60k levels).
+  refused("run " + default_scene + " --set 'description=" + std::string(60000, '[') + std::string(60000, ']') + "'",
+          "description: JSON nested deeper");
+  refused("run " + dir.write("dup.json", R"({"mesh": {"size_mm": 0.5, "size_mm": 0.001}})").string(),
+          "mesh.size_mm: key given twice");
+  // A FIFO: refused at once (the timeout only guards the test: 124 would mean it blocked).
+  const fs::path fifo = dir.path / "fifo.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const fs::path err = dir.path / "fifo.err";
+  const auto start = std::chrono::steady_clock::now();
+  const int status = std::system(("timeout 10 " + std::string(HVI_BINARY) + " run " + fifo.string() + " --out " +
+                                  out.string() + " 2> " + err.string())
+                                     .c_str());
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_NE(read_text(err).find("fifo.json: is not a regular file"), std::string::npos) << read_text(err);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// Issue 14: a material file linked out of the configs folder (passwd.json -> /etc/passwd) was read,
+// and the error showed its first bytes and the absolute configs path.
+TEST(ConfigMaterial, LinkOutOfTheConfigsFolderIsRefusedWithoutItsBytesOrPaths) {
+  TempDir dir;
+  const fs::path configs = dir.path / "configs";
+  fs::create_directories(configs / "materials");
+  dir.write("outside/passwd", "root:x:0:0:SECRET-BYTES:/root:/bin/bash\n");
+  fs::create_symlink(dir.path / "outside" / "passwd", configs / "materials" / "passwd.json");
+  fs::copy_file(std::string(HVI_SOURCE_DIR) + "/configs/materials/aa6061-t6.json",
+                configs / "materials" / "aa6061-t6.json");
+  ::setenv("HVI_CONFIG_DIR", configs.c_str(), 1);
+  const auto shows_nothing_it_should_not = [&](const std::string& message) {
+    EXPECT_NE(message.find("leads outside the configs folder"), std::string::npos) << message;
+    EXPECT_EQ(message.find("SECRET"), std::string::npos) << message;
+    EXPECT_EQ(message.find("root:x"), std::string::npos) << message;
+    EXPECT_EQ(message.find(dir.path.string()), std::string::npos) << message;
+  };
+  try {
+    hvi::load_material("passwd", "target.material");
+    ADD_FAILURE() << "accepted";
+  } catch (const hvi::ConfigError& e) {
+    EXPECT_EQ(e.field, "target.material");
+    shows_nothing_it_should_not(e.what());
+  }
+  // Through the command line, by a scene naming it and by --set reaching into it.
+  const Outcome named = run_hvi("run " + default_scene + " --set target.material=passwd", dir);
+  EXPECT_EQ(named.exit_status, 2);
+  shows_nothing_it_should_not(named.stderr_text);
+  const Outcome edited =
+      run_hvi("run " + default_scene + " --set target.material=passwd --set target.material.density_kg_m3=1", dir);
+  EXPECT_EQ(edited.exit_status, 2);
+  shows_nothing_it_should_not(edited.stderr_text);
+  // A missing material names the file relative to the configs folder only.
+  const Outcome missing = run_hvi("run " + default_scene + " --set target.material=nothing", dir);
+  EXPECT_NE(missing.stderr_text.find("no file materials/nothing.json in the configs folder"), std::string::npos)
+      << missing.stderr_text;
+  EXPECT_EQ(missing.stderr_text.find(dir.path.string()), std::string::npos) << missing.stderr_text;
+  ::unsetenv("HVI_CONFIG_DIR");
+}
+
+// Issue 14: a plate of radius 2000 mm at 0.001 mm grew past 4 GB before it was killed. Its memory
+// estimate exceeds the machine's, so it is refused before anything is built or written.
+TEST(ConfigCli, RunWhoseMemoryEstimateExceedsTheMachineIsRefusedWithTheEstimate) {
+  TempDir dir;
+  const fs::path out = dir.path / "run_out";
+  const std::string huge = "run " + default_scene + " --set target.radius_mm=2000 --set mesh.size_mm=0.001";
+  const auto start = std::chrono::steady_clock::now();
+  const Outcome o = run_hvi(huge + " --out " + out.string(), dir);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  EXPECT_EQ(o.exit_status, 2);
+  EXPECT_EQ(count_lines(o.stderr_text), 1) << o.stderr_text;
+  for (const char* part : {"more than this machine's", "GB", "elements", "element-steps", "--force"})
+    EXPECT_NE(o.stderr_text.find(part), std::string::npos) << part << ": " << o.stderr_text;
+  EXPECT_FALSE(fs::exists(out));
+  // --estimate says the same as JSON, and runs nothing.
+  const Outcome estimate = run_hvi(huge + " --estimate --out " + out.string(), dir);
+  EXPECT_EQ(estimate.exit_status, 0) << estimate.stderr_text;
+  const json cost = json::parse(estimate.stdout_text);
+  EXPECT_GT(cost["elements"].get<double>(), 1e7);
+  EXPECT_GT(cost["memory_mb"].get<double>(), 1e6);
+  EXPECT_FALSE(fs::exists(out));
 }

@@ -1,20 +1,26 @@
 // The run store (SPEC §6): SHA-256 and the canonical input hash, schema creation, run reuse by
 // hash (also under concurrent writers), campaign bookkeeping, the work queue, and crash safety of
 // a process killed with SIGKILL mid-write.
+#include <fcntl.h>
+#include <grp.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <latch>
+#include <random>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "campaign_spec.hpp"
 #include "input_hash.hpp"
 #include "run_store.hpp"
 #include "sha256.hpp"
@@ -525,6 +531,118 @@ TEST_F(StoreTest, InjectionAttemptIsStoredLiterally) {
   EXPECT_EQ(store.find_run(run.input_hash)->solver_version, "0'; --");
   EXPECT_EQ(count("runs"), 1);
   EXPECT_EQ(count("campaigns"), 1);
+}
+
+// A store over many pages of every kind: table leaves and interiors of runs, their key index,
+// overflow pages of a large result, the campaign tables. Closed, so the WAL is checkpointed into
+// the file and every page is the file's own.
+void fill_store(const std::string& path) {
+  RunStore store(path);
+  for (int i = 0; i < 120; ++i) store.put_run(sample_run(i));
+  NewRun large = sample_run(1000);
+  large.result["log"] = std::string(30000, 'x');
+  store.put_run(large);
+  const std::int64_t c = store.create_campaign("c", {{"name", "c"}});
+  for (int i = 0; i < 10; ++i)
+    store.link_run(c, 7.0, i, 1.0 + 0.01 * i, store.find_run(key_of(scene_input(i), "0.1.0"))->id);
+}
+
+// Issue 14: 6 of 14 single-page overwrites of a store went unnoticed. Every open now runs PRAGMA
+// quick_check; each of 14 pages spread over the file, overwritten with random bytes, is refused
+// as damaged when the store is opened, before anything is read.
+TEST_F(StoreTest, EachOfFourteenOverwrittenPagesIsRefusedAsDamagedOnOpen) {
+  fill_store(path_);
+  constexpr std::size_t page = 4096;  // SQLite's default page size
+  const std::size_t pages = fs::file_size(path_) / page;
+  ASSERT_GE(pages, 28u);
+  std::mt19937 random(14);
+  int refused = 0;
+  for (int i = 0; i < 14; ++i) {
+    const std::size_t target = 1 + i * (pages - 1) / 13;  // 1-based, the first and the last included
+    const fs::path copy = dir_ / ("damaged_" + std::to_string(target) + ".db");
+    fs::copy_file(path_, copy);
+    {
+      std::fstream file(copy, std::ios::in | std::ios::out | std::ios::binary);
+      file.seekp(static_cast<std::streamoff>((target - 1) * page));
+      for (std::size_t b = 0; b < page; ++b) file.put(static_cast<char>(random() & 0xff));
+    }
+    try {
+      RunStore store(copy.string());
+      ADD_FAILURE() << "page " << target << " of " << pages << " overwritten: opened";
+    } catch (const StoreDamaged& e) {
+      ++refused;
+      const std::string message = e.what();
+      EXPECT_NE(message.find("damaged"), std::string::npos) << message;
+      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    }
+  }
+  std::printf("overwritten pages refused as damaged: %d of 14 (a store of %zu pages)\n", refused, pages);
+  EXPECT_EQ(refused, 14);
+}
+
+// Runs `hvi` as a user who cannot write the store or its folder (nobody, when the tests run as
+// root: root writes any file); returns its exit status and stdout.
+std::pair<int, std::string> run_hvi_as_reader(const std::vector<std::string>& args, const fs::path& out) {
+  const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(fd, 1);
+    if (::geteuid() == 0 && (::setgroups(0, nullptr) != 0 || ::setgid(65534) != 0 || ::setuid(65534) != 0)) _exit(99);
+    std::vector<std::string> argv_s = {HVI_BINARY};
+    argv_s.insert(argv_s.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& a : argv_s) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(HVI_BINARY, argv.data());
+    _exit(98);
+  }
+  ::close(fd);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  std::ifstream in(out);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+TEST_F(StoreTest, HviBleReadsAStoreItCannotWriteAndRefusesADamagedOne) {
+  {
+    RunStore store(path_);
+    store.create_campaign("tiny", load_campaign(std::string(HVI_SOURCE_DIR) + "/configs/campaigns/monolithic.json",
+                                                {"velocities_km_s=[3]"})
+                                      .to_json());
+  }
+  ASSERT_FALSE(fs::exists(path_ + "-wal"));
+  const std::string before = [&] {
+    std::ifstream in(path_, std::ios::binary);
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    return bytes.str();
+  }();
+  fs::permissions(path_, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  fs::permissions(dir_, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec | fs::perms::others_read |
+                            fs::perms::others_exec);
+  const fs::path out = fs::temp_directory_path() / ("hvi_store_ble_" + std::to_string(::getpid()) + ".txt");
+  const auto [status, text] = run_hvi_as_reader({"ble", "--db", path_}, out);
+  EXPECT_EQ(status, 0) << text;
+  EXPECT_NE(text.find("campaign 1 (tiny"), std::string::npos) << text;
+  std::ifstream in(path_, std::ios::binary);
+  std::stringstream after;
+  after << in.rdbuf();
+  EXPECT_EQ(after.str(), before);  // not a byte written
+  EXPECT_FALSE(fs::exists(path_ + "-wal"));
+
+  // The same store with its last page overwritten: exit 2, nothing shown.
+  fs::permissions(path_, fs::perms::owner_write, fs::perm_options::add);
+  {
+    std::fstream file(path_, std::ios::in | std::ios::out | std::ios::binary);
+    file.seekp(-4096, std::ios::end);
+    file << std::string(4096, '\x5a');
+  }
+  const auto [damaged_status, damaged_text] = run_hvi_as_reader({"ble", "--db", path_}, out);
+  EXPECT_EQ(damaged_status, 2) << damaged_text;
+  EXPECT_EQ(damaged_text, "");
+  fs::remove(out);
 }
 
 }  // namespace
