@@ -2,6 +2,7 @@
 // Reading a command's options (SPEC §8), the one reader every `hvi` command uses: "--name VALUE"
 // or "--name=VALUE", flags, and positional arguments. Anything unknown or incomplete is a
 // ConfigError naming the option: exit status 2.
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -71,8 +72,11 @@ class OptionCursor {
     const std::string text = value();
     char* end = nullptr;
     const double x = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0' || !(x > 0) || x > hi)
-      throw ConfigError(name, "must be a number in (0, " + std::to_string(hi) + "] (got " + text + ")");
+    if (text.empty() || *end != '\0' || !(x > 0) || x > hi) {
+      char bound[32];
+      std::snprintf(bound, sizeof bound, "%g", hi);
+      throw ConfigError(name, "must be a number in (0, " + std::string(bound) + "] (got " + text + ")");
+    }
     return x;
   }
   [[noreturn]] void unknown() const { throw ConfigError(arg(), "unknown option for hvi " + command_); }

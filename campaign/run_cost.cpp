@@ -2,11 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <numbers>
-#include <sstream>
 
 #include "axisymmetric_quad.hpp"
 #include "bisection.hpp"
@@ -21,9 +19,9 @@ namespace {
 
 using nlohmann::json;
 
-// Peak resident memory, measured with /usr/bin/time -v on `hvi run` (tests/test_run_cost.cpp):
-// the binary and its libraries with a small run; then per element (its nodes, state, contact and
-// history included) on meshes of 0.03-0.5 mm with the non-local average off.
+// Peak resident memory, measured with /usr/bin/time -v on `hvi run` (docs/scene-format.md, "Cost"):
+// the binary and its libraries with a small run (14-15 MB); then per element, its nodes, state,
+// contact and history included (0.41 kB on meshes of 0.03-0.06 mm with the non-local average off).
 constexpr double base_bytes = 16e6;
 constexpr double bytes_per_element = 450;
 // The non-local average's neighbour lists at their peak, while built (nonlocal_average.cpp: a pair
