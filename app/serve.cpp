@@ -16,6 +16,7 @@
 #include "http_api.hpp"
 #include "http_server.hpp"
 #include "origin_policy.hpp"
+#include "run_cost.hpp"
 #include "run_store.hpp"
 #include "server_lock.hpp"
 #include "work_scheduler.hpp"
@@ -33,7 +34,11 @@ const char* const serve_help =
     "Requests must name this service in Host and, from a browser, Origin: --allowed-origin URL (again\n"
     "for more) adds a site, e.g. the public https:// address of a reverse proxy. --max-connections N\n"
     "(default 256, at most 900) connections open at once. One server per store file. SIGINT/SIGTERM\n"
-    "stop it; running work resumes on the next start.\n";
+    "stop it; running work resumes on the next start.\n"
+    "Every run and campaign is estimated before it is queued (docs/scene-format.md, \"Cost\") and refused\n"
+    "with 422 above the budget: --max-run-cost N element-steps per run (default 1e10, about 1 h of one\n"
+    "core), --max-campaign-cost N element-steps per campaign (default 2e11), --max-run-memory-mb MB per\n"
+    "run (default 4096).\n";
 
 namespace {
 
@@ -48,6 +53,7 @@ struct ServeArgs {
   server::QueueLimits queue;
   std::vector<std::string> allowed_origins;
   int max_connections = server::ListenOptions{}.max_connections;
+  CostBudget budget;
 };
 
 // httplib (0.11, Debian 12) may be built to wait on sockets with select(), which answers 500 on a
@@ -68,6 +74,9 @@ ServeArgs parse_serve_args(const std::vector<std::string>& args) {
     else if (o.is("--allowed-origin"))
       parsed.allowed_origins.push_back(server::OriginPolicy::normalise_origin(o.non_empty_value()));
     else if (o.is("--max-connections")) parsed.max_connections = o.integer_in(16, most_connections);
+    else if (o.is("--max-run-cost")) parsed.budget.max_run_element_steps = o.positive_number(1e18);
+    else if (o.is("--max-campaign-cost")) parsed.budget.max_campaign_element_steps = o.positive_number(1e18);
+    else if (o.is("--max-run-memory-mb")) parsed.budget.max_run_memory_bytes = o.positive_number(1e9) * 1e6;
     else if (o.is_option()) o.unknown();
     else throw ConfigError(o.arg(), "unexpected argument");
   }
@@ -120,7 +129,7 @@ int command_serve(const std::vector<std::string>& args) {
     scheduling.jobs_per_item = std::max(1, cores / parsed.workers);
     scheduling.log = log_line;
     server::WorkScheduler scheduler(scheduling);
-    server::HttpApi api(api_store, scheduler, server::ApiOptions{parsed.token, parsed.queue});
+    server::HttpApi api(api_store, scheduler, server::ApiOptions{parsed.token, parsed.queue, parsed.budget});
     server::ListenOptions listening;
     listening.host = parsed.host;
     listening.port = parsed.port;
@@ -152,6 +161,9 @@ int command_serve(const std::vector<std::string>& args) {
     scheduler.stop();
     log_line("stopped; unfinished work resumes on the next start");
     return exit_ok;
+  } catch (const StoreDamaged& e) {
+    std::cerr << "hvi: error: " << e.what() << "\n";
+    return exit_bad_input;
   } catch (const std::exception& e) {
     std::cerr << "hvi: error: " << e.what() << "\n";
     return exit_failed;

@@ -247,7 +247,7 @@ ApiResponse HttpApi::list_campaigns() {
 }
 
 ApiResponse HttpApi::submit_campaign(const ApiRequest& r) {
-  const CampaignSpec spec = campaign_request(r.body);
+  const CampaignSpec spec = campaign_request(r.body, options_.budget);
   std::int64_t id = 0;
   CampaignState state{};
   {
@@ -290,7 +290,7 @@ ApiResponse HttpApi::get_ble(const std::string& id, bool as_svg) {
 }
 
 ApiResponse HttpApi::submit_run(const ApiRequest& r) {
-  const json scene = run_request(r.body);
+  const json scene = run_request(r.body, options_.budget);
   RunSubmission submitted;
   {
     std::lock_guard lock(submit_mutex_);

@@ -1,10 +1,10 @@
 #pragma once
 // The HTTP API (SPEC §7; docs/http-api.md) as a function from request to response, apart from the
-// socket: the bearer token, the JSON content type, routing, validation, the queue's limits and the
-// JSON answers. Every failure becomes a JSON error {"error", "field"} with its status — 400 bad
-// input, 401 no token, 404 unknown path or id, 405 wrong method, 415 a body that is not JSON, 429
-// queue full, 500/503 internal or store failure — and never an exception, and no answer names a
-// folder of the server's (path_redaction.hpp).
+// socket: the bearer token, the JSON content type, routing, validation, the queue's limits, the
+// cost budget and the JSON answers. Every failure becomes a JSON error {"error", "field"} with its
+// status — 400 bad input, 401 no token, 404 unknown path or id, 405 wrong method, 415 a body that
+// is not JSON, 422 work above the cost budget, 429 queue full, 500/503 internal or store failure —
+// and never an exception, and no answer names a folder of the server's (path_redaction.hpp).
 #include <map>
 #include <mutex>
 #include <optional>
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "path_redaction.hpp"
+#include "run_cost.hpp"
 #include "run_store.hpp"
 #include "submission_quota.hpp"
 #include "work_scheduler.hpp"
@@ -40,6 +41,7 @@ struct ApiResponse {
 struct ApiOptions {
   std::string token;  // when set, every method but GET, HEAD and OPTIONS needs "Authorization: Bearer <token>"
   QueueLimits queue;
+  CostBudget budget;  // runs and campaigns estimated above it are refused (422)
 };
 
 class HttpApi {
