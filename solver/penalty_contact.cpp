@@ -148,7 +148,17 @@ int PenaltyContact::contact_pair(NodeStore& nodes, int slave_part, int master_pa
     // nodes belong to both faces of a corner); of the faces it lies behind within their accepted
     // depth, the shallowest penetration is the contact. A face the node only touches at an end
     // point from outside (e.g. a side face at a corner) is never chosen.
+    //
+    // Except that the face the node touched last step stays its contact while it is still a
+    // candidate (the incremental search of node-to-surface contact: the last master segment first).
+    // A node on a vertex lies behind both faces that meet there, equally deep to round-off where
+    // the two meshes' nodes coincide (a flat interface meshed alike on both sides); the shallowest
+    // of the two then flipped from step to step with round-off, each flip restarted the spring
+    // from zero (below), and the lost forces wrinkled the interface: a wide confined flyer plate at
+    // 2 km/s reached 11.6 GPa instead of its 17.9 GPa Hugoniot (test_wave_verification).
+    const std::int64_t previous_face = touching_prev_[n] ? face_[n] : -1;
     int best = -1;
+    bool kept = false;  // best is the previous face
     double best_xi = 0, best_gap = -std::numeric_limits<double>::max(), best_nr = 0, best_nz = 0;
     for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
       const int s = cell_items_[k];
@@ -169,8 +179,12 @@ int PenaltyContact::contact_pair(NodeStore& nodes, int slave_part, int master_pa
                                  (nodes.vz[n] - (1 - w) * nodes.vz[a] - w * nodes.vz[b]) * nz);
         if (closing > 0) local_dt_limit_ = std::min(local_dt_limit_, closing_fraction_ * len / closing);
       }
-      if (gap >= 0.0 || -gap > segment_depth_[s] || gap <= best_gap) continue;
+      if (gap >= 0.0 || -gap > segment_depth_[s] || kept) continue;
+      const bool is_previous = ((static_cast<std::int64_t>(a) << 32) | static_cast<std::uint32_t>(b)) == previous_face;
+      if (!is_previous && gap <= best_gap) continue;
+      kept = is_previous;
       best = s;
+
       best_xi = std::clamp(xi, 0.0, 1.0);
       best_gap = gap;
       best_nr = nr;
@@ -188,6 +202,9 @@ int PenaltyContact::contact_pair(NodeStore& nodes, int slave_part, int master_pa
     // and a node found already behind a face that did not exist before (exposed by conversion)
     // starts from zero force instead of releasing energy nobody stored (NUMERICS.md: ramp new
     // faces in). At first touch the increment is the node's own closing motion over the step.
+    // The force is never carried from one face to another: at a corner it would push along a
+    // normal whose compression never stored it (the Whipple and tiny-element contact runs stop
+    // with "contact created energy").
     const double penetration = -best_gap;
     double increment = penetration - last_penetration_[n];
     const std::int64_t face = (static_cast<std::int64_t>(a) << 32) | static_cast<std::uint32_t>(b);

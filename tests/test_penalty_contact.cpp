@@ -88,6 +88,40 @@ TEST(PenaltyContact, SpringMemoryFollowsTheFaceWhenSurfacesAreRebuilt) {
   EXPECT_NEAR(after_rebuild / second, 1.0, 1e-9);
 }
 
+// A node exactly on a vertex of the face it pushes lies behind both faces that meet there, to
+// round-off equally deep. Which one is "shallowest" is then decided by round-off and can flip from
+// step to step; the node must keep the face it touched while that face still holds it. Switching
+// at each flip restarted the spring from zero at random nodes of a flat interface meshed alike on
+// both sides, and cut a wide confined flyer plate's 2 km/s plateau by 35%
+// (test_wave_verification: WideFlyerPlateHugoniotPressure).
+TEST(PenaltyContact, NodeOnAVertexKeepsItsFaceWhenTheShallowestFaceFlips) {
+  constexpr double dt = 1e-8, step = 1e-7, mm = 1e-3;
+  Blocks b = blocks(step);
+  // Move the block to r in [2.0, 2.6] mm: its corner node 8 sits on the plate's vertex at r = 2 mm,
+  // between plate faces 5-6 (r in [1, 2], under nothing else) and 6-7 (r in [2, 3]).
+  b.nodes.r[8] = b.nodes.r[11] = 2.0 * mm;
+  b.nodes.r[9] = b.nodes.r[10] = 2.6 * mm;
+  // Tilt face 5-6 by 1e-3 rad (its far end 1 um up): node 8 is now shallower behind it, by
+  // delta (1 - cos 1e-3), far above round-off.
+  b.nodes.z[5] = 1e-6;
+  b.nodes.vz[8] = b.nodes.vz[9] = -step / dt;
+  PenaltyContact contact(b.nodes, b.elems, 2, 0.4, 0.0, 0.4);
+  auto push_on_node_8 = [&] {
+    block_push(contact, b.nodes, dt);
+    return b.nodes.fz_contact[8];  // its own spring, plus plate node 6's reaction (unchanged here)
+  };
+  const double first = push_on_node_8();
+  ASSERT_GT(first, 0.0);
+  // Now face 6-7 is the tilted one: the shallowest face under node 8 flips, and node 8 itself has
+  // not moved. (Node 9 on face 6-7 goes deeper; its force is not part of node 8's.)
+  b.nodes.z[5] = 0.0;
+  b.nodes.z[7] = 1e-6;
+  b.nodes.vz[8] = b.nodes.vz[9] = 0.0;
+  const double second = push_on_node_8();
+  // Node 8's penetration is the same to 5e-7 of itself: so is its force, not half of it.
+  EXPECT_NEAR(second / first, 1.0, 1e-5);
+}
+
 // The run that exposed it: a 4.66 mm sphere at 1 km/s on the Whipple bumper, a campaign run of
 // docs/results. With the face kept by its list index it stopped at 3.5 us after impact with
 // "contact created energy" (5 % of the impact energy); the first 8 us now end ok, and the ledger

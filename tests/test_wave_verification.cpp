@@ -110,12 +110,16 @@ double hugoniot_temperature(const EosModel& eos, double cv, double t0, double p_
   return t;
 }
 
-void check_flyer_plate(double impact_speed, double end_us, double depth_min_mm, double depth_max_mm) {
+//
+// cells_r sets the width (0.25 mm cells): uniaxial strain makes the answer width-independent, so a
+// wide plate (40 cells, 10 mm) must give the narrow column's plateau. Averaged over r < 4 mm.
+void check_flyer_plate(double impact_speed, double end_us, double depth_min_mm, double depth_max_mm, int cells_r = 2) {
   Scene scene = test::blocks_scene("flyer-plate", end_us);
-  auto flyer = block("flyer", 0, 0.5, 0.0, 4.0, 2, 32, EosKind::mie_gruneisen, StrengthKind::mjc);
+  const double width_mm = 0.25 * cells_r;
+  auto flyer = block("flyer", 0, width_mm, 0.0, 4.0, cells_r, 32, EosKind::mie_gruneisen, StrengthKind::mjc);
   flyer.velocity_z = -impact_speed;
   flyer.confine_radial = true;
-  auto target = block("target", 0, 0.5, -12.0, -0.005, 2, 96, EosKind::mie_gruneisen, StrengthKind::mjc);
+  auto target = block("target", 0, width_mm, -12.0, -0.005, cells_r, 96, EosKind::mie_gruneisen, StrengthKind::mjc);
   target.confine_radial = true;
   scene.parts = {flyer, target};
   scene.solver.failure = false;  // the shocked state, not spall: no conversion in a 1D column
@@ -131,12 +135,13 @@ void check_flyer_plate(double impact_speed, double end_us, double depth_min_mm, 
   int count = 0;
   for (int k = 0; k < e.size(); ++k) {
     if (e.part[k] != 1) continue;
-    double zc = 0, vz = 0;
+    double rc = 0, zc = 0, vz = 0;
     for (int i : e.nodes[k]) {
+      rc += 0.25 * n.r[i];
       zc += 0.25 * n.z[i];
       vz += 0.25 * n.vz[i];
     }
-    if (zc < -depth_max_mm * 1e-3 || zc > -depth_min_mm * 1e-3) continue;
+    if (rc > 4e-3 || zc < -depth_max_mm * 1e-3 || zc > -depth_min_mm * 1e-3) continue;
     sum += e.pressure[k];
     temperature += e.temperature[k];
     particle_velocity += -vz;
@@ -145,8 +150,8 @@ void check_flyer_plate(double impact_speed, double end_us, double depth_min_mm, 
   ASSERT_GT(count, 10);
   const double p = sum / count, up_measured = particle_velocity / count;
   const double up = 0.5 * impact_speed, hugoniot = 2700.0 * (5240.0 + 1.40 * up) * up;
-  std::printf("V %.0f m/s: plateau pressure %.3f GPa, Hugoniot %.3f GPa (%.2f%%), u_p %.1f m/s\n", impact_speed,
-              p / 1e9, hugoniot / 1e9, 100 * (p / hugoniot - 1), up_measured);
+  std::printf("V %.0f m/s, %d radial cells: plateau pressure %.3f GPa, Hugoniot %.3f GPa (%.2f%%), u_p %.1f m/s\n",
+              impact_speed, cells_r, p / 1e9, hugoniot / 1e9, 100 * (p / hugoniot - 1), up_measured);
   EXPECT_NEAR(p, hugoniot, 0.03 * hugoniot);
   EXPECT_NEAR(up_measured, up, 0.02 * up);
   // The shocked temperature: the bulk viscosity's work is the shock's entropy (material_point.hpp),
@@ -165,6 +170,11 @@ TEST(Verification, FlyerPlateHugoniotPressure) { check_flyer_plate(2000.0, 1.0, 
 // At 6.7 km/s: Us = 9.9 km/s, so at 0.6 us the shock is ~4.3 mm deep (the compressed flyer's
 // release has not reached 1.0-3.0 mm yet).
 TEST(Verification, HypervelocityFlyerPlateHugoniotPressure) { check_flyer_plate(6700.0, 0.6, 1.0, 3.0); }
+
+// The same shot 10 mm wide (40 radial cells instead of 2). It reached 11.6 GPa (-35%) while a node
+// on a vertex of the other part's face flipped, with round-off, between the two faces meeting
+// there and restarted its spring at each flip (penalty_contact.cpp).
+TEST(Verification, WideFlyerPlateHugoniotPressure) { check_flyer_plate(2000.0, 1.0, 1.5, 4.0, 40); }
 
 // Two elastic cylinders collide and separate: total energy (kinetic + internal + hourglass +
 // contact) is conserved within 0.5%, axial momentum to round-off (issue #2).
