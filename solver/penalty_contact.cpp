@@ -9,6 +9,19 @@ namespace hvi {
 
 namespace {
 constexpr double kEndTolerance = 0.02;  // fraction of a segment length
+
+// The size of the element behind face a -> b that a node closing on the face may cross a fraction
+// of per step: its smaller extent, the face length or its depth across the face, area / length
+// (a, b, c, d counter-clockwise; area by the diagonals' cross product). The face length alone is
+// not it: for the 0.25 x 0.125 mm elements under a flyer plate's face the length is twice the
+// depth the node actually closes through, and a median of face lengths over a part then depends
+// on how many of its faces lie along r and how many along z, i.e. on the block's width.
+double face_extent(const NodeStore& nodes, int a, int b, int c, int d) {
+  const double length = std::hypot(nodes.r[b] - nodes.r[a], nodes.z[b] - nodes.z[a]);
+  const double area = 0.5 * ((nodes.r[c] - nodes.r[a]) * (nodes.z[d] - nodes.z[b]) -
+                             (nodes.r[d] - nodes.r[b]) * (nodes.z[c] - nodes.z[a]));
+  return length > 0 ? std::min(length, std::abs(area) / length) : 0.0;
+}
 }  // namespace
 
 PenaltyContact::PenaltyContact(const NodeStore& nodes, const ElementStore& elems, int num_parts, double penalty_scale,
@@ -41,6 +54,7 @@ void PenaltyContact::rebuild_surfaces(const NodeStore& nodes, const ElementStore
   // contact faces.
   for (auto& s : surfaces_) {
     s.segments.clear();
+    s.behind.clear();
     s.nodes.clear();
   }
   on_surface_.assign(nodes.size(), 0);
@@ -52,19 +66,22 @@ void PenaltyContact::rebuild_surfaces(const NodeStore& nodes, const ElementStore
       const int a = elems.nodes[e][i], b = elems.nodes[e][(i + 1) & 3];
       if (nodes.r[a] == 0.0 && nodes.r[b] == 0.0) continue;
       surfaces_[elems.part[e]].segments.push_back({a, b});
+      surfaces_[elems.part[e]].behind.push_back({elems.nodes[e][(i + 2) & 3], elems.nodes[e][(i + 3) & 3]});
       on_surface_[a] = on_surface_[b] = 1;
     }
   }
   for (int n = 0; n < nodes.size(); ++n)
     if (on_surface_[n]) surfaces_[nodes.part[n]].nodes.push_back(n);
-  median_length_.assign(surfaces_.size(), 0.0);
+  median_extent_.assign(surfaces_.size(), 0.0);
   for (std::size_t p = 0; p < surfaces_.size(); ++p) {
-    std::vector<double> lengths;
-    for (const auto& sgm : surfaces_[p].segments)
-      lengths.push_back(std::hypot(nodes.r[sgm[1]] - nodes.r[sgm[0]], nodes.z[sgm[1]] - nodes.z[sgm[0]]));
-    if (lengths.empty()) continue;
-    std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
-    median_length_[p] = lengths[lengths.size() / 2];
+    const ContactSurface& surface = surfaces_[p];
+    std::vector<double> extents;
+    for (std::size_t s = 0; s < surface.segments.size(); ++s)
+      extents.push_back(face_extent(nodes, surface.segments[s][0], surface.segments[s][1], surface.behind[s][0],
+                                    surface.behind[s][1]));
+    if (extents.empty()) continue;
+    std::nth_element(extents.begin(), extents.begin() + extents.size() / 2, extents.end());
+    median_extent_[p] = extents[extents.size() / 2];
   }
 }
 
@@ -86,13 +103,16 @@ PenaltyContact::Box PenaltyContact::bounding_box(const NodeStore& nodes, int par
 
 void PenaltyContact::build_grid(const NodeStore& nodes, int part) {
   const auto& segs = surfaces_[part].segments;
+  const auto& behind = surfaces_[part].behind;
   segment_depth_.resize(segs.size());
+  segment_extent_.resize(segs.size());
   double total = 0;
   for (std::size_t s = 0; s < segs.size(); ++s) {
     const int a = segs[s][0], b = segs[s][1];
     const double len = std::hypot(nodes.r[b] - nodes.r[a], nodes.z[b] - nodes.z[a]);
     // A node deeper than half a segment length is more likely behind another face of the part.
     segment_depth_[s] = 0.5 * len;
+    segment_extent_[s] = face_extent(nodes, a, b, behind[s][0], behind[s][1]);
     total += len;
   }
   cell_ = 2.0 * total / std::max<std::size_t>(segs.size(), 1);
@@ -172,19 +192,18 @@ int PenaltyContact::contact_pair(NodeStore& nodes, int slave_part, int master_pa
       const double nr = tz / len, nz = -tr / len;  // outward normal: right of a -> b
       const double gap = dr * nr + dz * nz;
       if (gap > -segment_depth_[s] && gap < len) {
-        // A node this close to a face it approaches may close at most `fraction` of the face's
-        // length in one step (the local closing-speed limit, SPEC §9).
+        // A node this close to a face it approaches may close at most `fraction` of the element
+        // behind the face in one step (the local closing-speed limit, SPEC §9; face_extent).
         const double w = std::clamp(xi, 0.0, 1.0);
         const double closing = -((nodes.vr[n] - (1 - w) * nodes.vr[a] - w * nodes.vr[b]) * nr +
                                  (nodes.vz[n] - (1 - w) * nodes.vz[a] - w * nodes.vz[b]) * nz);
-        if (closing > 0) local_dt_limit_ = std::min(local_dt_limit_, closing_fraction_ * len / closing);
+        if (closing > 0) local_dt_limit_ = std::min(local_dt_limit_, closing_fraction_ * segment_extent_[s] / closing);
       }
       if (gap >= 0.0 || -gap > segment_depth_[s] || kept) continue;
       const bool is_previous = ((static_cast<std::int64_t>(a) << 32) | static_cast<std::uint32_t>(b)) == previous_face;
       if (!is_previous && gap <= best_gap) continue;
       kept = is_previous;
       best = s;
-
       best_xi = std::clamp(xi, 0.0, 1.0);
       best_gap = gap;
       best_nr = nr;
@@ -288,7 +307,8 @@ int PenaltyContact::apply(NodeStore& nodes, double dt) {
 double PenaltyContact::time_step_limit(const NodeStore& nodes, double fraction) const {
   // Two limits: the local one found by the last apply() (node-face pairs in reach), and a global
   // guard so that no node can jump past the search reach of a face before it is seen: the fastest
-  // surface nodes of two parts may close at most `fraction` of the parts' median face length.
+  // surface nodes of two parts may close at most `fraction` of the parts' median surface element
+  // (face_extent: the same for a narrow column and a wide plate of the same elements).
   const int parts = static_cast<int>(surfaces_.size());
   double limit = local_dt_limit_;
   if (parts < 2) return limit;
@@ -299,7 +319,7 @@ double PenaltyContact::time_step_limit(const NodeStore& nodes, double fraction) 
   for (int a = 0; a < parts; ++a)
     for (int b = a + 1; b < parts; ++b) {
       const double closing = speed[a] + speed[b];
-      const double length = std::min(median_length_[a], median_length_[b]);
+      const double length = std::min(median_extent_[a], median_extent_[b]);
       if (closing > 0 && length > 0) limit = std::min(limit, fraction * length / closing);
     }
   return limit;

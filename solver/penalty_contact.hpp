@@ -18,6 +18,9 @@ namespace hvi {
 
 struct ContactSurface {
   std::vector<std::array<int, 2>> segments;  // boundary edges, interior on the left of a -> b
+  // Per segment, the other two nodes of the element behind it (c, d: a, b, c, d counter-clockwise),
+  // so that the element's depth across the face can be measured on the current geometry.
+  std::vector<std::array<int, 2>> behind;
   std::vector<int> nodes;  // nodes on those edges
 };
 
@@ -31,8 +34,9 @@ class PenaltyContact {
   int apply(NodeStore& nodes, double dt);
 
   // The step limit from closing speed (SPEC §9: closing speed exceeds the wave speed): no node
-  // closes more than `fraction` of a nearby face it approaches in one step, nor, as a guard, of
-  // the median face length of a part it may meet.
+  // closes more than `fraction` of the element behind a nearby face it approaches in one step, nor,
+  // as a guard, of the median such element of a part it may meet. An element's size here is its
+  // smaller extent, min(face length, depth area/length) (face_extent).
   double time_step_limit(const NodeStore& nodes, double fraction) const;
 
   // Called after elements convert: faces newly exposed become contact faces.
@@ -65,7 +69,7 @@ class PenaltyContact {
   double damping_ratio_;
   double closing_fraction_;
   double local_dt_limit_ = std::numeric_limits<double>::max();
-  std::vector<double> median_length_;
+  std::vector<double> median_extent_;  // per part: median face_extent over its faces
   std::vector<double> axial_force_by_part_;
   mutable std::vector<double> scratch_speed_;
   // bucket grid over the master surface being searched (rebuilt per part per step, no allocation
@@ -74,6 +78,7 @@ class PenaltyContact {
   int grid_nr_ = 0, grid_nz_ = 0;
   std::vector<int> cell_start_, cell_items_;
   std::vector<double> segment_depth_;  // per segment of the current master: largest accepted penetration
+  std::vector<double> segment_extent_;  // per segment of the current master: face_extent
   std::vector<int> scratch_fill_;
   std::vector<Box> scratch_boxes_;
 };

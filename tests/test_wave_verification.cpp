@@ -171,10 +171,14 @@ TEST(Verification, FlyerPlateHugoniotPressure) { check_flyer_plate(2000.0, 1.0, 
 // release has not reached 1.0-3.0 mm yet).
 TEST(Verification, HypervelocityFlyerPlateHugoniotPressure) { check_flyer_plate(6700.0, 0.6, 1.0, 3.0); }
 
-// The same shot 10 mm wide (40 radial cells instead of 2). It reached 11.6 GPa (-35%) while a node
-// on a vertex of the other part's face flipped, with round-off, between the two faces meeting
-// there and restarted its spring at each flip (penalty_contact.cpp).
+// The same shots 10 mm wide (40 radial cells instead of 2). Two width dependences of the penalty
+// contact made these fail: at 2 km/s the spring restarted whenever a node on a vertex flipped
+// between the two faces meeting there (plateau 11.6 GPa, -35%; penalty_contact.cpp), and at
+// 6.7 km/s the closing-speed step limit used face lengths, twice the 0.125 mm depth the nodes close
+// through under a wide plate's faces (longer first steps, deeper contact, the run stopped on an
+// inverted element).
 TEST(Verification, WideFlyerPlateHugoniotPressure) { check_flyer_plate(2000.0, 1.0, 1.5, 4.0, 40); }
+TEST(Verification, WideHypervelocityFlyerPlateHugoniotPressure) { check_flyer_plate(6700.0, 0.6, 1.0, 3.0, 40); }
 
 // Two elastic cylinders collide and separate: total energy (kinetic + internal + hourglass +
 // contact) is conserved within 0.5%, axial momentum to round-off (issue #2).
