@@ -312,6 +312,8 @@ SphStep update_sph_material(SphParticleStore& P, const std::vector<PartModel>& m
     const double h = smoothing_length(params, P, i, rho, std::abs(P.r[i] + dt * P.vr[i]));  // at x^{n+1}
     const double signal = std::max(alpha, 1.0) * c + beta * w.max_mu[i];  // SphParams::courant
     dt_next = std::min(dt_next, params.courant * h / signal);
+    // and a volume change per step of at most max_volume_strain (SphParams).
+    if (d.trace != 0.0) dt_next = std::min(dt_next, params.max_volume_strain / std::abs(d.trace));
   }
   out.dt_next = dt_next;
   return out;

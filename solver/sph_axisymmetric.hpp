@@ -46,6 +46,15 @@ struct SphParams {
   // Phys. 231, 759, section 2.8): relative, not lab-frame, speeds — a fragment in free flight is
   // not held to a smaller step by its own velocity.
   double courant = 0.3;
+  // Largest volumetric strain |tr D| dt of a particle in one step. The energy update's trapezoid
+  // p dV and the fractured solid's zero-pressure floor (sph_axisymmetric.cpp) are consistent with
+  // the pair forces' work only for small volume changes; a particle released from ~200 GPa in one
+  // step takes the force's work on its whole expansion but the p dV only down to the floor.
+  // Measured on a 3.6 mm sphere at 14 km/s on the Whipple bumper: 0.1 stops "compressed beyond
+  // the equation of state's range" at 0.31 us, 0.05 runs with an energy error of 7e-3 (without the
+  // limit: the energy guard, 5.5% at 0.18 us); it does not bind in the 6-7 km/s runs (identical
+  // steps on 4-1360 and the 7 km/s Whipple).
+  double max_volume_strain = 0.05;
   // The axis correction (sph_axisymmetric.cpp, docs/solver.md); off only to measure what it does.
   bool axis_correction = true;
 };

@@ -195,3 +195,21 @@ TEST(SphCoupling, ShockCrossesTheFemSphInterface) {
   EXPECT_LE(particles, 40 * 32 + 26);
   EXPECT_NEAR(p, hugoniot, 0.05 * hugoniot);
 }
+
+// A particle released from a ~200 GPa shock must not expand past its fractured floor in one step
+// (SphParams::max_volume_strain): the 14 km/s Whipple shot that the campaign met (3.6281 mm
+// sphere, bumper at 0.25 mm) stopped on the energy guard at 0.18 us (5.5%) without the limit.
+// Run through the bumper's first microsecond: it ends ok, the energy error bounded as the
+// element runs' (measured 7e-3 over the whole run).
+TEST(SphCoupling, HypervelocityReleaseKeepsTheEnergyLedger) {
+  const Scene scene =
+      load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/whipple.json",
+                 {"projectile.diameter_mm=3.6281000000000003", "projectile.velocity_km_s=14", "time.end_us=1",
+                  "time.snapshots_us=[]", "output.hdf5=false", "output.pictures=false", "solver.particle_kind=sph"});
+  Simulation sim(scene, {});
+  const RunResult r = sim.run();
+  std::printf("14 km/s: %ld steps, %d particles, energy error %.2e\n", r.steps, r.particles, r.energy_error);
+  ASSERT_EQ(r.status, RunStatus::ok) << r.error;
+  EXPECT_GT(r.particles, 100);
+  EXPECT_LT(r.energy_error, 0.02);
+}
