@@ -52,8 +52,8 @@ struct SphParams {
   // step takes the force's work on its whole expansion but the p dV only down to the floor.
   // Measured on a 3.6 mm sphere at 14 km/s on the Whipple bumper: 0.1 stops "compressed beyond
   // the equation of state's range" at 0.31 us, 0.05 runs with an energy error of 7e-3 (without the
-  // limit: the energy guard, 5.5% at 0.18 us); it does not bind in the 6-7 km/s runs (identical
-  // steps on 4-1360 and the 7 km/s Whipple).
+  // limit: the energy guard, 5.5% at 0.18 us); it does not bind on 4-1360 or the 7 km/s Whipple
+  // (identical steps) and moves the thicker Piekutowski shots by up to 1.1 pp of residual.
   double max_volume_strain = 0.05;
   // The axis correction (sph_axisymmetric.cpp, docs/solver.md); off only to measure what it does.
   bool axis_correction = true;
