@@ -24,6 +24,13 @@ struct TempDir {
     std::filesystem::create_directories(path);
   }
   ~TempDir() { std::filesystem::remove_all(path); }
+  // Writes `text` to `name` below the directory (its folders made), and returns the file's path.
+  std::filesystem::path write(const std::string& name, const std::string& text) const {
+    const std::filesystem::path file = path / name;
+    std::filesystem::create_directories(file.parent_path());
+    std::ofstream(file) << text;
+    return file;
+  }
 };
 
 inline std::string read_text(const std::filesystem::path& file) {

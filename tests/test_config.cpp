@@ -17,6 +17,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_support.hpp"
 #include "config_error.hpp"
 #include "material_io.hpp"
 #include "run_result_json.hpp"
@@ -29,23 +30,7 @@ namespace {
 
 const std::string default_scene = std::string(HVI_SOURCE_DIR) + "/configs/scenes/sphere_on_plate.json";
 
-// A fresh directory per test, removed at the end.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("hvi_test_config_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path file = path / name;
-    fs::create_directories(file.parent_path());
-    std::ofstream(file) << text;
-    return file;
-  }
-};
+using hvi::test::TempDir;
 
 std::string read_text(const fs::path& file) {
   std::ifstream in(file);
