@@ -268,7 +268,7 @@ SphStep update_sph_material(SphParticleStore& P, const std::vector<PartModel>& m
       // the particle's solid does not expand past the density at which its pressure vanishes
       // (equation_of_state.hpp zero_pressure_compression), so a separating debris cloud keeps
       // the smoothing lengths of solid fragments instead of growing them without bound
-      // (docs/solver.md "SPH debris"); one already below it (converted expanded) is held there.
+      // (docs/solver.md "SPH debris that runs"); one converted already below it is held there.
       const double v0 = P.mass[i] / model.density0;
       const double floor = model.density0 * (1.0 + zero_pressure_compression(model.eos, P.energy[i] / v0));
       rho = std::max(rho, std::min(rho_old, floor));

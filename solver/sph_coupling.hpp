@@ -17,7 +17,9 @@
 //   conversion           new SPH particles take their element's state (conversion.cpp), and
 //   add_sph_particles    gives them smoothing lengths, pressure, sound speed and stable step.
 // The elements and the SPH particles meet only through the particle–face contact, which is
-// pairwise, so the coupling conserves momentum exactly.
+// pairwise, so the coupling conserves momentum exactly. Every SPH particle is fractured material
+// (pressure in compression, no tension, no strength: sph_coupling.cpp fractured_debris_models;
+// docs/solver.md "SPH debris that runs").
 #include <limits>
 #include <string>
 #include <vector>
