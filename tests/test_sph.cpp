@@ -231,13 +231,10 @@ TEST(SphVerification, ThinRingBreathingModeChecksHoopTerms) {
     v.push_back(mv / m);
   });
   ASSERT_TRUE(run.error.empty()) << run.error;
-  std::vector<double> crossings;
-  for (std::size_t i = 1; i < v.size(); ++i)
-    if (v[i - 1] > 0 && v[i] <= 0) crossings.push_back(t[i - 1] + v[i - 1] / (v[i - 1] - v[i]) * (t[i] - t[i - 1]));
+  const std::vector<double> crossings = test::downward_zero_crossings(t, v);
   ASSERT_GE(crossings.size(), 2u);
   const double period = crossings[1] - crossings[0];
-  const Material m = test::aa6061();
-  const double expected = 2 * std::numbers::pi * R / std::sqrt(m.youngs_modulus / m.density);
+  const double expected = test::ring_breathing_period(R, test::aa6061());
   const double e0 = run.first.kinetic + run.first.internal, e1 = run.last.kinetic + run.last.internal;
   std::printf("SPH ring: period %.4f us, closed form %.4f us (%.3f%%), energy change %.2e over %d steps\n",
               period * 1e6, expected * 1e6, 100 * (period / expected - 1), (e1 - e0) / e0, run.steps);

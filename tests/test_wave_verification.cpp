@@ -222,13 +222,10 @@ TEST(Verification, ThinRingBreathingModeChecksHoopTerms) {
   const RunResult r = sim.finish();
   ASSERT_EQ(r.status, RunStatus::ok) << r.error;
   // Downward zero crossings of the mean radial velocity are one period apart.
-  std::vector<double> crossings;
-  for (std::size_t i = 1; i < v.size(); ++i)
-    if (v[i - 1] > 0 && v[i] <= 0) crossings.push_back(t[i - 1] + v[i - 1] / (v[i - 1] - v[i]) * (t[i] - t[i - 1]));
+  const std::vector<double> crossings = test::downward_zero_crossings(t, v);
   ASSERT_GE(crossings.size(), 2u);
   const double period = crossings[1] - crossings[0];
-  const Material m = test::aa6061();
-  const double expected = 2 * std::numbers::pi * R / std::sqrt(m.youngs_modulus / m.density);
+  const double expected = test::ring_breathing_period(R, test::aa6061());
   std::printf("ring period %.4f us, closed form %.4f us (%.3f%%), energy error %.2e\n", period * 1e6, expected * 1e6,
               100 * (period / expected - 1), r.energy_error);
   EXPECT_NEAR(period, expected, 0.01 * expected);
