@@ -141,6 +141,19 @@ bool span_is_the_cause(const RunCost& cost, double budget) {
   return cost.span_s > ordinary_span_s && cost.element_steps * ordinary_span_s / cost.span_s <= budget;
 }
 
+// A run whose element-steps exceed the per-run budget, told of as `subject` ("the run's
+// estimate"): the field to change is the span where the span is what makes it too much, else the
+// mesh.
+std::optional<ConfigError> run_steps_over_budget(const RunCost& run, const CostBudget& budget,
+                                                 const std::string& subject, const char* span_field,
+                                                 const char* mesh_field) {
+  if (run.element_steps <= budget.max_run_element_steps) return std::nullopt;
+  return ConfigError(span_is_the_cause(run, budget.max_run_element_steps) ? span_field : mesh_field,
+                     subject + ", " + describe(run) + ", exceeds this server's " +
+                         printf_string("%.3g", budget.max_run_element_steps) +
+                         " element-steps per run (--max-run-cost)");
+}
+
 }  // namespace
 
 RunCost estimate_run_cost(const Scene& scene) {
@@ -205,12 +218,7 @@ std::optional<ConfigError> over_budget(const RunCost& cost, const CostBudget& bu
     return ConfigError("mesh.size_mm", "the run's estimate, " + describe(cost) + ", exceeds this server's " +
                                            bytes_text(budget.max_run_memory_bytes) +
                                            " of memory per run (--max-run-memory-mb)");
-  if (cost.element_steps > budget.max_run_element_steps)
-    return ConfigError(span_is_the_cause(cost, budget.max_run_element_steps) ? "time.end_us" : "mesh.size_mm",
-                       "the run's estimate, " + describe(cost) + ", exceeds this server's " +
-                           printf_string("%.3g", budget.max_run_element_steps) +
-                           " element-steps per run (--max-run-cost)");
-  return std::nullopt;
+  return run_steps_over_budget(cost, budget, "the run's estimate", "time.end_us", "mesh.size_mm");
 }
 
 std::optional<ConfigError> over_budget(const CampaignCost& cost, const CostBudget& budget) {
@@ -220,11 +228,9 @@ std::optional<ConfigError> over_budget(const CampaignCost& cost, const CostBudge
                                              " of memory by its estimate, more than this server's " +
                                              bytes_text(budget.max_run_memory_bytes) +
                                              " per run (--max-run-memory-mb)");
-  if (run.element_steps > budget.max_run_element_steps)
-    return ConfigError(span_is_the_cause(run, budget.max_run_element_steps) ? "shield.time.end_us" : "shield_mesh_mm",
-                       "the campaign's costliest run, " + describe(run) + ", exceeds this server's " +
-                           printf_string("%.3g", budget.max_run_element_steps) +
-                           " element-steps per run (--max-run-cost)");
+  if (std::optional<ConfigError> over =
+          run_steps_over_budget(run, budget, "the campaign's costliest run", "shield.time.end_us", "shield_mesh_mm"))
+    return over;
   if (cost.element_steps > budget.max_campaign_element_steps)
     return ConfigError("velocities_km_s", "the campaign's estimate, " + describe(cost) + ", exceeds this server's " +
                                               printf_string("%.3g", budget.max_campaign_element_steps) +
