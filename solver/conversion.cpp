@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "axisymmetric_quad.hpp"
+#include "sph_axisymmetric.hpp"
 
 namespace hvi {
 
@@ -148,6 +149,7 @@ void convert_failed_elements(State& s, const ConversionParams& params, FailedEle
       // the cell it came from. It starts at zero ("to be fitted"): the particle contact fits it to
       // the free space around it and lets it grow back to nominal (particle_contact.hpp).
       P.nominal_radius.push_back(0.5 * std::sqrt(c.area));
+      P.axis_radius.push_back(sph_axis_radius(m * c.volume_fraction, m / elems.volume[e]));
       P.radius.push_back(0.0);
       P.energy.push_back(elems.energy[e] * c.volume_fraction);
       P.temperature.push_back(elems.temperature[e]);

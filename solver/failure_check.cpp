@@ -12,8 +12,8 @@ std::vector<double> lengths(const std::vector<PartModel>& models) {
 }
 }  // namespace
 
-FailureCheck::FailureCheck(const State& initial, const std::vector<PartModel>& models)
-    : models_(models), average_(initial, lengths(models)) {}
+FailureCheck::FailureCheck(const State& initial, const std::vector<PartModel>& models, bool molten_once_released)
+    : models_(models), molten_once_released_(molten_once_released), average_(initial, lengths(models)) {}
 
 void FailureCheck::run(State& s, FailedElements& failed) {
   ElementStore& elems = s.elems;
@@ -34,8 +34,14 @@ void FailureCheck::run(State& s, FailedElements& failed) {
     const bool gruneisen = model.eos.kind == EosKind::mie_gruneisen;
     const double tc =
         critical_temperature_at(model.critical_temperature, eta, gruneisen ? model.eos.gamma0 : 0.0, model.eos.a);
-    if (const auto mode = failure_criterion(damage, elems.temperature[e], tc))
-      failed.add(e, *mode, ConversionCause::failure_criterion);
+    const auto mode = failure_criterion(damage, elems.temperature[e], tc);
+    if (!mode) continue;
+    // A molten element still under pressure keeps that pressure's work for its neighbours: a DES
+    // ring made of it now would fly off with the velocity it has at the shock front and none of
+    // the release that spreads a debris cloud (docs/solver.md "Molten elements convert once
+    // released").
+    if (*mode == FailureMode::temperature && molten_once_released_ && elems.pressure[e] > 0.0) continue;
+    failed.add(e, *mode, ConversionCause::failure_criterion);
   }
 }
 

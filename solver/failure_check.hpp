@@ -16,8 +16,11 @@ namespace hvi {
 class FailureCheck {
  public:
   FailureCheck() = default;
-  // Neighbourhoods from the state's reference geometry (the initial state).
-  FailureCheck(const State& initial, const std::vector<PartModel>& models);
+  // Neighbourhoods from the state's reference geometry (the initial state). With
+  // molten_once_released an element past its critical temperature is listed only once its
+  // pressure is <= 0 (solver.molten_conversion "released"); until then it stays a (strengthless)
+  // element and releases its pressure into its neighbours.
+  FailureCheck(const State& initial, const std::vector<PartModel>& models, bool molten_once_released = false);
 
   void run(State& s, FailedElements& failed);
 
@@ -25,6 +28,7 @@ class FailureCheck {
 
  private:
   std::vector<PartModel> models_;
+  bool molten_once_released_ = false;
   NonlocalAverage average_;
   std::vector<std::uint8_t> listed_;  // scratch: elements the update's safeguards already listed
 };

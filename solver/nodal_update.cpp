@@ -39,8 +39,10 @@ void advance_nodes(State& s, double dt) {
 
 void advance_particles(State& s, double dt, ParticleBodyForces body) {
   // Particles move ballistically between contacts (leapfrog, like the nodes). A ring that reaches
-  // the axis passes through it as its mirror image: r -> -r, v_r -> -v_r (an SPH ring, at its
-  // own smallest radius: ParticleBodyForces::axis_radius).
+  // its smallest radius, where its own section touches the axis, turns there as its mirror image:
+  // r -> 2 r_axis - r, v_r -> -v_r (ParticleStore::axis_radius; an SPH ring's, from its current
+  // density: ParticleBodyForces::axis_radius). A ring let through to r = 0 would be a finite mass
+  // on a line: DES rings did that and stacked on the axis as a rod (docs/solver.md).
   double ke = 0, pz = 0, wc = 0;
   ParticleStore& P = s.particles;
   for (int i = 0; i < P.size(); ++i) {
@@ -52,7 +54,7 @@ void advance_particles(State& s, double dt, ParticleBodyForces body) {
     P.vz[i] = vz;
     P.r[i] += dt * vr;
     P.z[i] += dt * vz;
-    const double r_axis = body.axis_radius ? body.axis_radius[i] : 0.0;
+    const double r_axis = body.axis_radius ? body.axis_radius[i] : P.axis_radius[i];
     if (P.r[i] < r_axis) {
       P.r[i] = 2.0 * r_axis - P.r[i];
       P.vr[i] = -P.vr[i];

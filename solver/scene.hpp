@@ -51,6 +51,10 @@ struct MeshSpec {
 // contact (the published method), or an SPH particle that keeps the element's stress and material
 // model and interacts with the other SPH particles as a continuum (issue 13; docs/solver.md).
 enum class ParticleKind { des, sph };
+// When an element that failed by temperature becomes particles (docs/solver.md "Molten elements
+// convert once released"): at the criterion (SPEC §1 as written), or once its pressure has
+// released (p <= 0), which a DES ring needs because it carries no pressure.
+enum class MoltenConversion { released, at_criterion };
 
 struct SolverSpec {
   double cfl_safety = 0.67;  // f in dt = f * min dt_e (SPEC §1, f <= 0.9)
@@ -70,6 +74,8 @@ struct SolverSpec {
   double particle_penalty = 0.4;  // s of the particle springs, k = s m* / dt_first^2
   int particles_per_element = 1;  // a converted element becomes n x n particles (1, 4 or 9; SPEC §1)
   ParticleKind particle_kind = ParticleKind::des;
+  MoltenConversion molten_conversion = MoltenConversion::released;  // default: released with DES,
+      // at the criterion with SPH (its particles carry the pressure on)
   double energy_error_limit = 0.05;  // a run whose energy error exceeds this stops with status error
   double erosion_dt_ratio = 0.05;  // with failure on: an element whose step falls below this fraction of
       // the initial element step converts to a particle

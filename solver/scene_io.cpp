@@ -182,6 +182,10 @@ SolverSpec read_solver(ObjectReader r) {
     throw ConfigError(r.field("particles_per_element"), "must be 1, 4 or 9 (n x n particles per element; got " +
                                                             std::to_string(s.particles_per_element) + ")");
   s.particle_kind = r.choice("particle_kind", "des", {"des", "sph"}) == "sph" ? ParticleKind::sph : ParticleKind::des;
+  const char* molten_default = s.particle_kind == ParticleKind::des ? "released" : "at_criterion";
+  s.molten_conversion = r.choice("molten_conversion", molten_default, {"released", "at_criterion"}) == "released"
+                            ? MoltenConversion::released
+                            : MoltenConversion::at_criterion;
   s.energy_error_limit = r.number("energy_error_limit", s.energy_error_limit, gt_le(0, 1));
   s.erosion_dt_ratio = r.number("erosion_dt_ratio", s.erosion_dt_ratio, ge_le(0, 0.5));
   s.dt_collapse_ratio = r.number("dt_collapse_ratio", s.dt_collapse_ratio, gt_lt(0, 1));

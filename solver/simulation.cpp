@@ -35,7 +35,7 @@ Simulation::Simulation(const Scene& scene, const RunOptions& options)
       energy_guard_{scene.solver.energy_error_limit, scene.solver.contact_penalty, scene.solver.particle_penalty,
                     scene.solver.cfl_safety},
       state_(initial_state(scene, element_update_.models)),
-      failure_check_(state_, element_update_.models),
+      failure_check_(state_, element_update_.models, scene.solver.molten_conversion == MoltenConversion::released),
       output_(scene, options.output_dir) {
   if (scene.solver.particle_kind == ParticleKind::sph) sph_ = std::make_unique<SphCoupling>(element_update_.models);
   result_.elements = state_.elems.size();

@@ -69,6 +69,9 @@ struct ParticleStore {
   std::vector<double> mass;  // per radian (the element's full ring mass / 2 pi)
   std::vector<double> radius;  // contact radius of the ring's cross-section (grows to nominal)
   std::vector<double> nominal_radius;
+  // The ring's smallest radius: where its section, at its element's density at conversion, just
+  // reaches the axis, cbrt(m / (4 rho)) (sph_axis_radius). It turns there (advance_particles).
+  std::vector<double> axis_radius;
   std::vector<double> energy;  // internal energy carried from the element (J per radian)
   std::vector<double> temperature;
   std::vector<int> part;  // origin part

@@ -199,3 +199,30 @@ TEST(ParticleContact, ParticleBouncesOffAFace) {
   ASSERT_GE(error_at_release, 0.0);
   EXPECT_LT(error_at_release, 0.01);
 }
+
+// A DES ring that reaches the axis turns at its own smallest radius cbrt(m / (4 rho)), where its
+// section touches the axis (ParticleStore::axis_radius), as an SPH ring does: speed and axial
+// momentum kept. Let through to r = 0 it would be a finite mass on a line; the debris rings of a
+// Whipple run stacked there as a rod that drilled the rear wall (docs/solver.md).
+TEST(ParticleAxis, DesRingTurnsAtItsOwnAxisRadius) {
+  Scene scene = test::blocks_scene("axis", 4.0);
+  auto ring = block("ring", 0.5, 0.75, 0.0, 0.25, 1, 1, EosKind::linear, StrengthKind::elastic);
+  ring.velocity_r = -200.0;  // 0.625 mm to the axis: there in about 2.8 us, back out by 4 us
+  ring.velocity_z = -50.0;
+  scene.parts = {ring};
+  Simulation sim(scene, {});
+  sim.begin();
+  const double rho = sim.state().elems.mass[0] / sim.state().elems.volume[0];
+  convert_elements(sim.state(), ConversionParams::from(sim.scene().solver), {0});
+  const ParticleStore& P = sim.state().particles;
+  ASSERT_EQ(P.size(), 1);
+  const double r_axis = std::cbrt(P.mass[0] / (4.0 * rho));
+  EXPECT_DOUBLE_EQ(P.axis_radius[0], r_axis);
+  EXPECT_GT(r_axis, 0.1e-3);  // an element of 0.25 mm: about its half size
+  double r_min = P.r[0];
+  while (sim.step()) r_min = std::min(r_min, P.r[0]);
+  EXPECT_GE(r_min, r_axis * (1.0 - 1e-12));
+  EXPECT_LT(r_min, r_axis + 200.0 * 2e-8);  // it turned there, within one step's travel
+  EXPECT_NEAR(P.vr[0], 200.0, 1e-9);
+  EXPECT_NEAR(P.vz[0], -50.0, 1e-9);
+}

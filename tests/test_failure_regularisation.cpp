@@ -8,11 +8,13 @@
 
 #include "equation_of_state.hpp"
 #include "failure.hpp"
+#include "failure_check.hpp"
 #include "material_point.hpp"
 #include "nonlocal_average.hpp"
 #include "part_model.hpp"
 #include "scene_io.hpp"
 #include "simulation.hpp"
+#include "test_support.hpp"
 
 using namespace hvi;
 
@@ -177,4 +179,43 @@ TEST(CriticalTemperature, FollowsTheMeltLineWithCompression) {
     previous = t;
   }
   EXPECT_DOUBLE_EQ(critical_temperature_at(tc, 1.5, 0.0, a), tc);
+}
+
+// solver.molten_conversion: an element past its critical temperature becomes particles at once
+// ("at_criterion", SPEC §1 as written), or only once its pressure has released ("released", the
+// default with DES rings, which carry no pressure: docs/solver.md "Molten elements convert once
+// released"); the default follows the particle kind.
+TEST(MoltenConversion, MoltenElementsUnderPressureWaitForTheRelease) {
+  Scene scene = test::blocks_scene("molten", 1.0);
+  scene.parts = {test::block("block", 0, 0.75, 0, 0.25, 3, 1, EosKind::mie_gruneisen, StrengthKind::mjc)};
+  Simulation sim(scene, {});
+  State& s = sim.state();
+  ASSERT_GE(s.elems.size(), 3);
+  const std::vector<PartModel> models = part_models(scene);
+  const double pressures[3] = {1e9, 0.0, -1e8};
+  for (int e = 0; e < s.elems.size(); ++e) {
+    s.elems.temperature[e] = e < 3 ? 2000.0 : 293.0;  // 2000 K: past Tc = 804 K at rest
+    s.elems.pressure[e] = e < 3 ? pressures[e] : 0.0;
+  }
+  auto listed = [&](bool once_released) {
+    FailedElements failed;
+    FailureCheck(s, models, once_released).run(s, failed);
+    std::vector<int> out;
+    for (const FailedElements::Entry& entry : failed.entries()) {
+      EXPECT_EQ(entry.mode, FailureMode::temperature);
+      out.push_back(entry.element);
+    }
+    return out;
+  };
+  EXPECT_EQ(listed(false), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(listed(true), (std::vector<int>{1, 2}));
+
+  const std::string file = std::string(HVI_SOURCE_DIR) + "/configs/scenes/monolithic.json";
+  EXPECT_EQ(load_scene(file, {}).solver.molten_conversion, MoltenConversion::released);
+  EXPECT_EQ(load_scene(file, {"solver.particle_kind=sph"}).solver.molten_conversion, MoltenConversion::at_criterion);
+  EXPECT_EQ(load_scene(file, {"solver.molten_conversion=at_criterion"}).solver.molten_conversion,
+            MoltenConversion::at_criterion);
+  EXPECT_EQ(
+      load_scene(file, {"solver.particle_kind=sph", "solver.molten_conversion=released"}).solver.molten_conversion,
+      MoltenConversion::released);
 }
