@@ -36,10 +36,10 @@ void FailureCheck::run(State& s, FailedElements& failed) {
         critical_temperature_at(model.critical_temperature, eta, gruneisen ? model.eos.gamma0 : 0.0, model.eos.a);
     const auto mode = failure_criterion(damage, elems.temperature[e], tc);
     if (!mode) continue;
-    // A molten element still under pressure keeps that pressure's work for its neighbours: a DES
-    // ring made of it now would fly off with the velocity it has at the shock front and none of
-    // the release that spreads a debris cloud (docs/solver.md "Molten elements convert once
-    // released").
+    // With solver.molten_conversion "released", a molten element still under pressure keeps that
+    // pressure's work for its neighbours: a DES ring made of it now would fly off with the
+    // velocity it has at the shock front and none of the release that spreads a debris cloud
+    // (docs/solver.md "Molten elements convert once released").
     if (*mode == FailureMode::temperature && molten_once_released_ && elems.pressure[e] > 0.0) continue;
     failed.add(e, *mode, ConversionCause::failure_criterion);
   }
