@@ -74,9 +74,16 @@ ElementUpdate update_elems(State& s, const ElementUpdateParams& params, double d
     const double length = quad_length(r, z, gn.area);
     const double q = bulk_viscosity(params.viscosity, rho, length, elems.sound_speed[e], d.trace);
 
+    // The viscosity's work on the step's volume change is that of the forces it gave: the nodal
+    // forces of step n carry q(n-1/2), those of step n+1 the new q(n+1/2), so the work over the
+    // volume change dV(n+1/2) is their mean (the compatible energy of Caramana, Shashkov & Whalen,
+    // J. Comput. Phys. 146, 227, 1998). Charging the new q alone heated every compressing element
+    // by (q_new - q_old) dV / 2 more than its forces did work: +2.4% of the energy in 0.4 us of a
+    // 12 km/s impact, 1.3% with the mean (0.08% at half the step; docs/solver.md).
+    const double q_work = 0.5 * (elems.viscosity[e] + q);
     DeviatoricState st = deviatoric_state_of(elems, e);
     const MaterialPointUpdate mp =
-        update_material_point(model, st, d, dt, rho, mu, elems.energy[e], elems.pressure[e], q, dv, gh.volume, v0);
+        update_material_point(model, st, d, dt, rho, mu, elems.energy[e], elems.pressure[e], q_work, dv, gh.volume, v0);
     const PressureUpdate& pu = mp.eos;
     if (!std::isfinite(pu.pressure) || !std::isfinite(st.s_rr) || !std::isfinite(st.s_rz))
       return {0.0, "non-finite stress in element " + std::to_string(e)};

@@ -24,8 +24,14 @@ inline double shock_heated_temperature(const PartModel& model, double temperatur
                                        double rho, double v0) {
   const double v_new = v0 / (1.0 + mu), v_old = v_new - dv;
   const double mu_mid = 0.5 * (mu + (v0 / v_old - 1.0));
-  double t = temperature * std::exp(-eos_gruneisen(model.eos, mu_mid) * dv / (0.5 * (v_old + v_new)));
-  if (q > 0.0 && dv < 0.0 && model.specific_heat > 0.0) t += -q * dv / (rho * v_new * model.specific_heat);
+  const double x = -eos_gruneisen(model.eos, mu_mid) * dv / (0.5 * (v_old + v_new));  // ln of the isentrope's factor
+  double t = temperature * std::exp(x);
+  if (q > 0.0 && dv < 0.0 && model.specific_heat > 0.0) {
+    const double heat = -q * dv / (rho * v_new * model.specific_heat);
+    // The heat enters along the step and is compressed with it: the exact solution of the linear
+    // equation with the source constant over the step weighs it by (e^x - 1) / x.
+    t += heat * (std::abs(x) > 1e-8 ? std::expm1(x) / x : 1.0 + 0.5 * x);
+  }
   return t;
 }
 

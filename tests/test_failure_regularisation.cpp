@@ -148,15 +148,30 @@ TEST(ShockHeating, IsentropeOfTheGruneisenTemperatureEquation) {
   EXPECT_NEAR(t, t0, 1e-6 * t0);
 }
 
-// The viscous work of a step is heat: m c_v dT = -q dV, on top of the isentropic factor.
+// The viscous work of a step is heat, m c_v dT = -q dV, which the step's compression heats further
+// as it enters: one step must equal the same volume change in 1000 steps with the same q (the
+// solution of the linear temperature equation for a constant source), and the heat it adds lies
+// between -q dV / (m c_v) and that times the isentrope's factor.
 TEST(ShockHeating, ViscousWorkBecomesHeat) {
   const Scene scene = plate_scene(0.5);
   const PartModel model = part_models(scene).front();
-  const double v0 = 1e-9, dv = -1e-12, q = 2e9;  // per radian volumes, Pa
+  const double v0 = 1e-9, dv = -1.5e-10, q = 2e9;  // per radian volumes, Pa: 15% in one step
   const double v_new = v0 + dv, mu = v0 / v_new - 1.0, rho = model.eos.rho0 * v0 / v_new;
   const double isentropic = shock_heated_temperature(model, 293.0, mu, 0.0, dv, rho, v0);
   const double heated = shock_heated_temperature(model, 293.0, mu, q, dv, rho, v0);
-  EXPECT_NEAR((heated - isentropic) * rho * v_new * model.specific_heat, -q * dv, 1e-9 * q * -dv);
+  double t = 293.0, v = v0;
+  const int steps = 1000;
+  for (int i = 0; i < steps; ++i) {
+    const double v_next = v + dv / steps;
+    t = shock_heated_temperature(model, t, v0 / v_next - 1.0, q, dv / steps, model.eos.rho0 * v0 / v_next, v0);
+    v = v_next;
+  }
+  // Within 1% of the heat: the one step evaluates Gamma / V at the step's middle (a second-order
+  // error, 0.6% here); adding the heat uncompressed, as before, was 14% short.
+  EXPECT_NEAR(heated, t, 1e-2 * (t - isentropic));
+  const double heat = -q * dv / (rho * v_new * model.specific_heat);
+  EXPECT_GT(heated - isentropic, heat);
+  EXPECT_LT(heated - isentropic, heat * isentropic / 293.0);
   // Expansion is never heated by the viscosity (q acts in compression only).
   EXPECT_NEAR(shock_heated_temperature(model, 293.0, v0 / (v0 - dv) - 1.0, q, -dv, rho, v0),
               shock_heated_temperature(model, 293.0, v0 / (v0 - dv) - 1.0, 0.0, -dv, rho, v0), 1e-12);
