@@ -74,9 +74,9 @@ struct SolverSpec {
   double particle_penalty = 0.4;  // s of the particle springs, k = s m* / dt_first^2
   int particles_per_element = 1;  // a converted element becomes n x n particles (1, 4 or 9; SPEC §1)
   ParticleKind particle_kind = ParticleKind::des;
-  // At the criterion by default: "released" keeps strengthless compressed elements that hourglass
-  // at 8-14 km/s (docs/solver.md "Molten elements convert once released").
-  MoltenConversion molten_conversion = MoltenConversion::at_criterion;
+  // Read with the particle kind's default: released with DES rings, at the criterion with SPH
+  // (its particles carry the pressure on; docs/solver.md "Molten elements convert once released").
+  MoltenConversion molten_conversion = MoltenConversion::released;
   double energy_error_limit = 0.05;  // a run whose energy error exceeds this stops with status error
   double erosion_dt_ratio = 0.05;  // with failure on: an element whose step falls below this fraction of
       // the initial element step converts to a particle

@@ -182,7 +182,8 @@ SolverSpec read_solver(ObjectReader r) {
     throw ConfigError(r.field("particles_per_element"), "must be 1, 4 or 9 (n x n particles per element; got " +
                                                             std::to_string(s.particles_per_element) + ")");
   s.particle_kind = r.choice("particle_kind", "des", {"des", "sph"}) == "sph" ? ParticleKind::sph : ParticleKind::des;
-  s.molten_conversion = r.choice("molten_conversion", "at_criterion", {"released", "at_criterion"}) == "released"
+  const char* molten_default = s.particle_kind == ParticleKind::des ? "released" : "at_criterion";
+  s.molten_conversion = r.choice("molten_conversion", molten_default, {"released", "at_criterion"}) == "released"
                             ? MoltenConversion::released
                             : MoltenConversion::at_criterion;
   s.energy_error_limit = r.number("energy_error_limit", s.energy_error_limit, gt_le(0, 1));

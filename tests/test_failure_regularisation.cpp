@@ -198,8 +198,8 @@ TEST(CriticalTemperature, FollowsTheMeltLineWithCompression) {
 
 // solver.molten_conversion: an element past its critical temperature becomes particles at once
 // ("at_criterion", SPEC §1 as written), or only once its pressure has released ("released", the
-// option for DES rings, which carry no pressure: docs/solver.md "Molten elements convert once
-// released"); the default is SPEC §1's, for both kinds of particle.
+// default with DES rings, which carry no pressure: docs/solver.md "Molten elements convert once
+// released"); with SPH particles, which carry it on, the default is SPEC §1's.
 TEST(MoltenConversion, MoltenElementsUnderPressureWaitForTheRelease) {
   Scene scene = test::blocks_scene("molten", 1.0);
   scene.parts = {test::block("block", 0, 0.75, 0, 0.25, 3, 1, EosKind::mie_gruneisen, StrengthKind::mjc)};
@@ -226,10 +226,10 @@ TEST(MoltenConversion, MoltenElementsUnderPressureWaitForTheRelease) {
   EXPECT_EQ(listed(true), (std::vector<int>{1, 2}));
 
   const std::string file = std::string(HVI_SOURCE_DIR) + "/configs/scenes/monolithic.json";
-  EXPECT_EQ(load_scene(file, {}).solver.molten_conversion, MoltenConversion::at_criterion);
+  EXPECT_EQ(load_scene(file, {}).solver.molten_conversion, MoltenConversion::released);
   EXPECT_EQ(load_scene(file, {"solver.particle_kind=sph"}).solver.molten_conversion, MoltenConversion::at_criterion);
-  EXPECT_EQ(load_scene(file, {"solver.molten_conversion=released"}).solver.molten_conversion,
-            MoltenConversion::released);
+  EXPECT_EQ(load_scene(file, {"solver.molten_conversion=at_criterion"}).solver.molten_conversion,
+            MoltenConversion::at_criterion);
   EXPECT_EQ(
       load_scene(file, {"solver.particle_kind=sph", "solver.molten_conversion=released"}).solver.molten_conversion,
       MoltenConversion::released);
