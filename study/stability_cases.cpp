@@ -140,9 +140,9 @@ std::vector<StabilityCase> make_cases() {
                              "time.snapshots_us=[]", "output.pictures=false"},
                             E::ok, "", kEnergyBound, kBoundNote));
   cases.push_back(make_case("energy_monitor",
-                            "the 20 km/s case with solver.energy_error_limit = 0.1% (below its measured 0.3%): the "
-                            "monitor must stop it",
-                            kPiekutowski, {}, with({"projectile.velocity_km_s=20", "solver.energy_error_limit=0.001"}),
+                            "the 20 km/s case with solver.energy_error_limit = 0.02% (below its measured 0.056%): "
+                            "the monitor must stop it",
+                            kPiekutowski, {}, with({"projectile.velocity_km_s=20", "solver.energy_error_limit=0.0002"}),
                             E::error, "energy error", kEnergyBound,
                             "must stop with status error naming the energy error"));
   return cases;

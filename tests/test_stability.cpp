@@ -136,8 +136,8 @@ TEST(Stability, GrazingThinBumper) {
 TEST(Stability, EnergyMonitorStopsARunPastItsLimit) {
   const StudyRun run = run_case("energy_monitor");
   EXPECT_EQ(run.result.status, hvi::RunStatus::error);
-  EXPECT_NE(run.result.error.find("exceeds its limit 0.001"), std::string::npos) << run.result.error;
-  // It stopped at the first step past the limit: the error it reports is just above 0.1%.
-  EXPECT_GT(run.result.energy_error, 0.001);
-  EXPECT_LT(run.result.energy_error, 0.002);
+  EXPECT_NE(run.result.error.find("exceeds its limit 0.0002"), std::string::npos) << run.result.error;
+  // It stopped at the first step past the limit: the error it reports is just above 0.02%.
+  EXPECT_GT(run.result.energy_error, 0.0002);
+  EXPECT_LT(run.result.energy_error, 0.0004);
 }
