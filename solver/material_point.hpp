@@ -17,9 +17,10 @@ namespace hvi {
 // from the plastic dissipation (strength.hpp adds chi sigma_eq dp / (rho c_p)) and from the shock,
 // which the bulk viscosity carries: -q dV / m. Integrated over the step as
 //   T_{n+1} = T* e^x + (-q dV) / (m c_v) (e^x - 1) / x,   x = -Gamma(mu_mid) dV / V_mid,
-// with T* the temperature after the plastic heating and q the step's mean viscosity. Without it the temperature saw only plastic
-// work and no element of a 7 km/s impact ever reached Tc (isentropic compression heats, release
-// cools; the shock's q work is its Rankine–Hugoniot entropy). mu at n+1, dv = V_{n+1} - V_n.
+// with T* the temperature after the plastic heating and q the step's mean viscosity. Without the
+// shock term the temperature saw only plastic work and no element of a 7 km/s impact ever reached
+// Tc (isentropic compression heats, release cools; the shock's q work is its Rankine–Hugoniot
+// entropy). mu at n+1, dv = V_{n+1} - V_n.
 inline double shock_heated_temperature(const PartModel& model, double temperature, double mu, double q, double dv,
                                        double rho, double v0) {
   const double v_new = v0 / (1.0 + mu), v_old = v_new - dv;
