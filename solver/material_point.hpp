@@ -2,13 +2,14 @@
 // The constitutive update of one material point over a step (pointwise physics: no mesh, no
 // loop): deviatoric stress by radial return (strength.hpp), the deviatoric and viscous work, then
 // pressure and energy to n+1 by the EOS (equation_of_state.hpp). Axisymmetric stress layout
-// (rr, zz, theta-theta, rz).
+// (rr, zz, theta-theta, rz) or the 3D one (xx, yy, zz, xy, yz, zx; issue 15).
 #include <cmath>
 
 #include "axisymmetric_quad.hpp"
 #include "equation_of_state.hpp"
 #include "part_model.hpp"
 #include "strength.hpp"
+#include "strength_3d.hpp"
 
 namespace hvi {
 
@@ -57,19 +58,30 @@ struct MaterialPointUpdate {
   double plastic_strain_increment;  // d eps_p over the step, for the damage increment
 };
 
+// The axisymmetric layout's stress step and deviatoric power (the 3D ones: strength_3d.hpp).
+inline double update_deviatoric_stress(const StrengthModel& model, DeviatoricState& st, const RateOfDeformation& d,
+                                       double dt, double density) {
+  return update_deviatoric_stress(model, st, d.d_rr, d.d_zz, d.d_tt, d.d_rz, d.spin, dt, density);
+}
+inline double deviatoric_power(const DeviatoricState& s0, const DeviatoricState& s1, const RateOfDeformation& d) {
+  return 0.5 * ((s0.s_rr + s1.s_rr) * d.d_rr + (s0.s_zz + s1.s_zz) * d.d_zz + (s0.s_tt + s1.s_tt) * d.d_tt +
+                2.0 * (s0.s_rz + s1.s_rz) * d.d_rz);
+}
+
 // st: the deviatoric stress and plastic state, updated in place. energy, pressure: at n; q the
 // bulk viscosity; dv the volume change over the step; volume_half the half-step volume (per
-// radian) that carries the deviatoric work; mu = V0/V - 1 at n+1.
-inline MaterialPointUpdate update_material_point(const PartModel& model, DeviatoricState& st,
-                                                 const RateOfDeformation& d, double dt, double rho, double mu,
-                                                 double energy, double pressure, double q, double dv,
-                                                 double volume_half, double v0) {
-  const double s_rr0 = st.s_rr, s_zz0 = st.s_zz, s_tt0 = st.s_tt, s_rz0 = st.s_rz;
+// radian; in 3D the volume) that carries the deviatoric work; mu = V0/V - 1 at n+1. One update
+// for both formulations: the deviator's layout (DeviatoricState with RateOfDeformation, or
+// DeviatoricState3 with RateOfDeformation3) only changes the stress step and the power.
+template <class Deviator, class Rate>
+MaterialPointUpdate update_material_point(const PartModel& model, Deviator& st, const Rate& d, double dt, double rho,
+                                          double mu, double energy, double pressure, double q, double dv,
+                                          double volume_half, double v0) {
+  const Deviator s0 = st;
   const double plastic_strain_old = st.plastic_strain;
-  update_deviatoric_stress(model.strength, st, d.d_rr, d.d_zz, d.d_tt, d.d_rz, d.spin, dt, rho);
+  update_deviatoric_stress(model.strength, st, d, dt, rho);
   // Deviatoric work with the mid-step stress (elastic and plastic), on the half-step volume.
-  const double dev_power = 0.5 * ((s_rr0 + st.s_rr) * d.d_rr + (s_zz0 + st.s_zz) * d.d_zz + (s_tt0 + st.s_tt) * d.d_tt +
-                                  2.0 * (s_rz0 + st.s_rz) * d.d_rz);
+  const double dev_power = deviatoric_power(s0, st, d);
   const double e_star = energy + volume_half * dev_power * dt - 0.5 * pressure * dv - q * dv;
   st.temperature = shock_heated_temperature(model, st.temperature, mu, q, dv, rho, v0);
   return {update_pressure(model.eos, mu, e_star, dv, v0), st.plastic_strain - plastic_strain_old};

@@ -2,9 +2,11 @@
 
 namespace hvi {
 
-std::vector<PartModel> part_models(const Scene& scene) {
+std::vector<PartModel> part_models(const Scene& scene) { return part_models(scene.parts); }
+
+std::vector<PartModel> part_models(const std::vector<PartSpec>& parts) {
   std::vector<PartModel> models;
-  for (const auto& part : scene.parts) {
+  for (const auto& part : parts) {
     PartModel m;
     m.eos = EosModel::from(part.material, part.eos);
     m.strength = StrengthModel::from(part.material, part.strength);

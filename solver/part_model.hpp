@@ -22,5 +22,6 @@ struct PartModel {
 
 // One model per scene part, in scene order.
 std::vector<PartModel> part_models(const Scene& scene);
+std::vector<PartModel> part_models(const std::vector<PartSpec>& parts);  // the 3D scenes' parts
 
 }  // namespace hvi

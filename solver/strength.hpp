@@ -55,17 +55,47 @@ struct DeviatoricState {
   double temperature = 293;
 };
 
+// The same in 3D (issue 15): the six components of the symmetric deviator, Cartesian.
+struct DeviatoricState3 {
+  double s_xx = 0, s_yy = 0, s_zz = 0, s_xy = 0, s_yz = 0, s_zx = 0;
+  double plastic_strain = 0;
+  double temperature = 293;
+};
+
 inline double von_mises(double s_rr, double s_zz, double s_tt, double s_rz) {
   return std::sqrt(1.5 * (s_rr * s_rr + s_zz * s_zz + s_tt * s_tt + 2.0 * s_rz * s_rz));
+}
+inline double von_mises(const DeviatoricState& st) { return von_mises(st.s_rr, st.s_zz, st.s_tt, st.s_rz); }
+inline double von_mises(const DeviatoricState3& st) {
+  return std::sqrt(1.5 * (st.s_xx * st.s_xx + st.s_yy * st.s_yy + st.s_zz * st.s_zz +
+                          2.0 * (st.s_xy * st.s_xy + st.s_yz * st.s_yz + st.s_zx * st.s_zx)));
+}
+// The radial return's scaling of the deviator onto the yield surface.
+inline void scale_deviator(DeviatoricState& st, double f) {
+  st.s_rr *= f;
+  st.s_zz *= f;
+  st.s_tt *= f;
+  st.s_rz *= f;
+}
+inline void scale_deviator(DeviatoricState3& st, double f) {
+  st.s_xx *= f;
+  st.s_yy *= f;
+  st.s_zz *= f;
+  st.s_xy *= f;
+  st.s_yz *= f;
+  st.s_zx *= f;
 }
 
 // Radial return of a trial deviatoric stress (already rotated and incremented elastically).
 // Solves sigma_trial - 3 G dp = sigma_y(p + dp, dp/dt, T) for dp by safeguarded Newton (the rate
 // term's slope is huge at small dp, so bisection keeps the bracket). Temperature is that at the
-// start of the step; adiabatic heating is added after the return. Returns dp.
-inline double radial_return(const StrengthModel& model, DeviatoricState& st, double dt, double density) {
+// start of the step; adiabatic heating is added after the return. Returns dp. The same for the
+// axisymmetric and the 3D deviator (DeviatoricState, DeviatoricState3): only its norm and its
+// scaling depend on the layout.
+template <class Deviator>
+double radial_return(const StrengthModel& model, Deviator& st, double dt, double density) {
   if (model.kind == StrengthKind::elastic) return 0.0;
-  const double trial = von_mises(st.s_rr, st.s_zz, st.s_tt, st.s_rz);
+  const double trial = von_mises(st);
   const double thermal = mjc_thermal_factor(model, st.temperature);
   const double G3 = 3.0 * model.shear_modulus;
   if (trial <= mjc_hardening(model.jc, st.plastic_strain) * thermal) return 0.0;
@@ -93,11 +123,7 @@ inline double radial_return(const StrengthModel& model, DeviatoricState& st, dou
     dp = next;
   }
   const double flow = trial - G3 * dp;  // equals sigma_y at convergence
-  const double scale = flow / trial;
-  st.s_rr *= scale;
-  st.s_zz *= scale;
-  st.s_tt *= scale;
-  st.s_rz *= scale;
+  scale_deviator(st, flow / trial);
   st.plastic_strain += dp;
   st.temperature += model.heating_factor * flow * dp / density;
   return dp;

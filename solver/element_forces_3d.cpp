@@ -1,0 +1,64 @@
+#include "element_forces_3d.hpp"
+
+#include <cmath>
+
+#include "hexahedron.hpp"
+
+namespace hvi {
+
+void calc_forces_for_hexes(State3& s, const HourglassParams& hourglass) {
+  HexElementStore& elems = s.elems;
+  NodeStore3& nodes = s.nodes;
+  const int ne = elems.size();
+  for (int e = 0; e < ne; ++e) {
+    if (!elems.alive[e]) continue;
+    const auto& nd = elems.nodes[e];
+    double x[8], y[8], z[8], vx[8], vy[8], vz[8];
+    for (int i = 0; i < 8; ++i) {
+      x[i] = nodes.x[nd[i]];
+      y[i] = nodes.y[nd[i]];
+      z[i] = nodes.z[nd[i]];
+      vx[i] = nodes.vx[nd[i]];
+      vy[i] = nodes.vy[nd[i]];
+      vz[i] = nodes.vz[nd[i]];
+    }
+    const HexGeometry g = hex_geometry(x, y, z);
+    const double pq = elems.pressure[e] + elems.viscosity[e];
+    const double sxx = elems.s_xx[e] - pq, syy = elems.s_yy[e] - pq, szz = elems.s_zz[e] - pq;
+    const double sxy = elems.s_xy[e], syz = elems.s_yz[e], szx = elems.s_zx[e];
+    // Viscous hourglass forces on the four modes, f_iI = -a gamma_aI q_ia with
+    // q_ia = sum_J v_iJ gamma_aJ and a = kappa rho c V^(2/3) / 4 (Flanagan & Belytschko 1981;
+    // LS-DYNA's viscous form, hourglass type 1).
+    double gamma[4][8];
+    hex_hourglass_vectors(g, x, y, z, gamma);
+    double qx[4] = {}, qy[4] = {}, qz[4] = {};
+    for (int a = 0; a < 4; ++a)
+      for (int i = 0; i < 8; ++i) {
+        qx[a] += gamma[a][i] * vx[i];
+        qy[a] += gamma[a][i] * vy[i];
+        qz[a] += gamma[a][i] * vz[i];
+      }
+    const double rho = elems.mass[e] / elems.volume[e];
+    const double chg = 0.25 * hourglass.kappa * rho * elems.sound_speed[e] * std::cbrt(g.volume * g.volume);
+    for (int i = 0; i < 8; ++i) {
+      const double f_x = -(sxx * g.bx[i] + sxy * g.by[i] + szx * g.bz[i]);
+      const double f_y = -(sxy * g.bx[i] + syy * g.by[i] + syz * g.bz[i]);
+      const double f_z = -(szx * g.bx[i] + syz * g.by[i] + szz * g.bz[i]);
+      double h_x = 0, h_y = 0, h_z = 0;
+      for (int a = 0; a < 4; ++a) {
+        h_x -= chg * gamma[a][i] * qx[a];
+        h_y -= chg * gamma[a][i] * qy[a];
+        h_z -= chg * gamma[a][i] * qz[a];
+      }
+      const int n = nd[i];
+      nodes.fx[n] += f_x + h_x;
+      nodes.fy[n] += f_y + h_y;
+      nodes.fz[n] += f_z + h_z;
+      nodes.fx_hourglass[n] += h_x;
+      nodes.fy_hourglass[n] += h_y;
+      nodes.fz_hourglass[n] += h_z;
+    }
+  }
+}
+
+}  // namespace hvi

@@ -1,0 +1,93 @@
+#include "element_update_3d.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "hexahedron.hpp"
+#include "material_point.hpp"
+#include "printf_string.hpp"
+#include "sound_speed.hpp"
+
+namespace hvi {
+
+namespace {
+void gather(const NodeStore3& nodes, const std::array<int, 8>& nd, double x[8], double y[8], double z[8]) {
+  for (int i = 0; i < 8; ++i) {
+    x[i] = nodes.x[nd[i]];
+    y[i] = nodes.y[nd[i]];
+    z[i] = nodes.z[nd[i]];
+  }
+}
+}  // namespace
+
+ElementUpdate update_hexes(State3& s, const ElementUpdateParams& params, double dt) {
+  const NodeStore3& nodes = s.nodes;
+  HexElementStore& elems = s.elems;
+  double dt_min = std::numeric_limits<double>::max();
+  double internal = 0;
+  for (int e = 0; e < elems.size(); ++e) {
+    if (!elems.alive[e]) continue;
+    const auto& nd = elems.nodes[e];
+    const PartModel& model = params.models[elems.part[e]];
+    double x[8], y[8], z[8], xh[8], yh[8], zh[8], vx[8], vy[8], vz[8];
+    gather(nodes, nd, x, y, z);
+    for (int i = 0; i < 8; ++i) {
+      vx[i] = nodes.vx[nd[i]];
+      vy[i] = nodes.vy[nd[i]];
+      vz[i] = nodes.vz[nd[i]];
+      xh[i] = x[i] - 0.5 * dt * vx[i];
+      yh[i] = y[i] - 0.5 * dt * vy[i];
+      zh[i] = z[i] - 0.5 * dt * vz[i];
+    }
+    const HexGeometry gh = hex_geometry(xh, yh, zh);
+    const HexGeometry gn = hex_geometry(x, y, z);
+    if (!(gn.volume > 0.0) || !hex_corners_positive(x, y, z))
+      return {0.0, "element " + std::to_string(e) + " of part '" + params.part_names[elems.part[e]] +
+                       "' inverted (a corner folded)"};
+    const RateOfDeformation3 d = hex_rate_of_deformation(gh, vx, vy, vz);
+    const double v_old = elems.volume[e], v_new = gn.volume, v0 = elems.volume0[e];
+    const double dv = v_new - v_old;
+    const double rho = elems.mass[e] / v_new;
+    const double mu = v0 / v_new - 1.0;
+    if (mu > model.eos.max_compression())
+      return {0.0, "element " + std::to_string(e) + " compressed beyond the equation of state's range" +
+                       printf_string(" (mu = %.3f)", mu)};
+    const double length = hex_length(x, y, z, gn.volume);
+    const double q = bulk_viscosity(params.viscosity, rho, length, elems.sound_speed[e], d.trace);
+    const double q_work = 0.5 * (elems.viscosity[e] + q);  // the compatible viscous work, as in 2D
+    DeviatoricState3 st = deviatoric_state_of(elems, e);
+    const MaterialPointUpdate mp =
+        update_material_point(model, st, d, dt, rho, mu, elems.energy[e], elems.pressure[e], q_work, dv, gh.volume, v0);
+    const PressureUpdate& pu = mp.eos;
+    if (!std::isfinite(pu.pressure) || !std::isfinite(st.s_xx) || !std::isfinite(st.s_xy))
+      return {0.0, "non-finite stress in element " + std::to_string(e)};
+    store_deviatoric_state(elems, e, st);
+    elems.pressure[e] = pu.pressure;
+    elems.energy[e] = pu.energy;
+    elems.viscosity[e] = q;
+    elems.volume[e] = v_new;
+    internal += pu.energy;
+    const double k = eos_bulk_stiffness(model.eos, mu, pu.energy / v0, pu.pressure);
+    const double c = sound_speed(model, k, rho);
+    if (!(c > 0.0 && std::isfinite(c)))
+      return {0.0, "element " + std::to_string(e) + " has no real sound speed" + printf_string(" (mu = %.3f)", mu)};
+    elems.sound_speed[e] = c;
+    dt_min = std::min(dt_min, element_time_step(params.viscosity, length, c, d.trace));
+  }
+  s.tally.internal = 0.5 * (s.tally.internal_end_of_step + internal);
+  s.tally.internal_end_of_step = internal;
+  return {dt_min, {}};
+}
+
+double initial_hex_time_step(const State3& s, const ViscosityParams& viscosity) {
+  double dt_min = std::numeric_limits<double>::max();
+  for (int e = 0; e < s.elems.size(); ++e) {
+    double x[8], y[8], z[8];
+    gather(s.nodes, s.elems.nodes[e], x, y, z);
+    const HexGeometry g = hex_geometry(x, y, z);
+    dt_min = std::min(dt_min, element_time_step(viscosity, hex_length(x, y, z, g.volume), s.elems.sound_speed[e], 0.0));
+  }
+  return dt_min;
+}
+
+}  // namespace hvi

@@ -1,0 +1,40 @@
+#include "nodal_update_3d.hpp"
+
+namespace hvi {
+
+void advance_nodes_3d(State3& s, double dt) {
+  NodeStore3& nodes = s.nodes;
+  const int nn = nodes.size();
+  double ke = 0, px = 0, py = 0, pz = 0, whg = 0;
+  for (int n = 0; n < nn; ++n) {
+    if (!(nodes.mass[n] > 0.0)) continue;
+    const double inv_m = 1.0 / nodes.mass[n];
+    double vx = nodes.vx[n] + dt * nodes.fx[n] * inv_m;
+    double vy = nodes.vy[n] + dt * nodes.fy[n] * inv_m;
+    double vz = nodes.vz[n] + dt * nodes.fz[n] * inv_m;
+    const std::uint8_t c = nodes.constraint[n];
+    if (c & kFixX) vx = 0.0;
+    if (c & kFixY) vy = 0.0;
+    if (c & kFixZ) vz = 0.0;
+    // The work of the hourglass force with the mean of the two half-step velocities, as in 2D.
+    whg -= nodes.fx_hourglass[n] * 0.5 * (vx + nodes.vx[n]) + nodes.fy_hourglass[n] * 0.5 * (vy + nodes.vy[n]) +
+           nodes.fz_hourglass[n] * 0.5 * (vz + nodes.vz[n]);
+    nodes.vx[n] = vx;
+    nodes.vy[n] = vy;
+    nodes.vz[n] = vz;
+    nodes.x[n] += dt * vx;
+    nodes.y[n] += dt * vy;
+    nodes.z[n] += dt * vz;
+    ke += nodes.mass[n] * (vx * vx + vy * vy + vz * vz);
+    px += nodes.mass[n] * vx;
+    py += nodes.mass[n] * vy;
+    pz += nodes.mass[n] * vz;
+    nodes.fx[n] = nodes.fy[n] = nodes.fz[n] = 0.0;
+    nodes.fx_hourglass[n] = nodes.fy_hourglass[n] = nodes.fz_hourglass[n] = 0.0;
+  }
+  s.tally.kinetic = 0.5 * ke;
+  s.tally.momentum = {px, py, pz};
+  s.tally.hourglass_work += whg * dt;
+}
+
+}  // namespace hvi

@@ -1,0 +1,152 @@
+#include "simulation_3d.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "hexahedron.hpp"
+#include "nodal_update_3d.hpp"
+#include "part_model.hpp"
+#include "sound_speed.hpp"
+
+namespace hvi {
+
+namespace {
+
+State3 initial_state_3d(const Scene3& scene, const std::vector<PartModel>& models) {
+  const Mesh3& mesh = scene.mesh;
+  if (scene.velocity.size() != scene.parts.size())
+    throw std::invalid_argument("3D scene: one initial velocity per part");
+  State3 s;
+  NodeStore3& nodes = s.nodes;
+  HexElementStore& elems = s.elems;
+  const int nn = mesh.num_nodes(), ne = mesh.num_elems();
+  nodes.resize(nn);
+  elems.resize(ne);
+  double extent = 0;
+  for (int n = 0; n < nn; ++n) extent = std::max({extent, std::abs(mesh.x[n]), std::abs(mesh.y[n]), std::abs(mesh.z[n])});
+  for (int n = 0; n < nn; ++n) {
+    nodes.x[n] = mesh.x[n];
+    nodes.y[n] = mesh.y[n];
+    nodes.z[n] = mesh.z[n];
+    nodes.part[n] = mesh.node_part[n];
+    const auto& v = scene.velocity[mesh.node_part[n]];
+    nodes.vx[n] = v[0];
+    nodes.vy[n] = v[1];
+    nodes.vz[n] = v[2];
+    const double pos[3] = {mesh.x[n], mesh.y[n], mesh.z[n]};
+    for (const PlaneConstraint& c : scene.constraints)
+      if (std::abs(pos[c.axis] - c.value) <= 1e-9 * extent) nodes.constraint[n] |= c.fix;
+    if (nodes.constraint[n] & kFixX) nodes.vx[n] = 0;
+    if (nodes.constraint[n] & kFixY) nodes.vy[n] = 0;
+    if (nodes.constraint[n] & kFixZ) nodes.vz[n] = 0;
+  }
+  for (int e = 0; e < ne; ++e) {
+    elems.nodes[e] = mesh.hexes[e];
+    elems.part[e] = mesh.elem_part[e];
+    const PartModel& m = models[elems.part[e]];
+    double x[8], y[8], z[8];
+    for (int i = 0; i < 8; ++i) {
+      x[i] = nodes.x[mesh.hexes[e][i]];
+      y[i] = nodes.y[mesh.hexes[e][i]];
+      z[i] = nodes.z[mesh.hexes[e][i]];
+    }
+    const HexGeometry g = hex_geometry(x, y, z);
+    if (!(g.volume > 0.0) || !hex_corners_positive(x, y, z))
+      throw std::runtime_error("hexahedral mesher produced an inverted element");
+    elems.volume0[e] = elems.volume[e] = g.volume;
+    elems.mass[e] = m.density0 * g.volume;
+    elems.temperature[e] = scene.parts[elems.part[e]].material.room_temperature;
+    // Lumped mass, an eighth of the element's at each node: with one-point forces a uniform
+    // stress then gives a uniform acceleration (the 2D reasoning, initial_state.cpp).
+    for (int i = 0; i < 8; ++i) nodes.mass[mesh.hexes[e][i]] += 0.125 * elems.mass[e];
+    elems.sound_speed[e] = reference_sound_speed(m);
+  }
+  return s;
+}
+
+}  // namespace
+
+Simulation3::Simulation3(const Scene3& scene)
+    : scene_(scene),
+      hourglass_{scene.solver.hourglass_coefficient},
+      time_step_{scene.solver.cfl_safety, scene.solver.dt_collapse_ratio} {
+  params_.models = part_models(scene.parts);
+  for (const auto& part : scene.parts) params_.part_names.push_back(part.name);
+  params_.viscosity.quadratic = scene.solver.bulk_viscosity_quadratic;
+  params_.viscosity.linear = scene.solver.bulk_viscosity_linear;
+  params_.failure = false;
+  state_ = initial_state_3d(scene_, params_.models);
+}
+
+void Simulation3::begin() {
+  wall_start_ = std::chrono::steady_clock::now();
+  State3& s = state_;
+  double ke = 0;
+  std::array<double, 3> p{};
+  for (int n = 0; n < s.nodes.size(); ++n) {
+    const double m = s.nodes.mass[n];
+    ke += m * (s.nodes.vx[n] * s.nodes.vx[n] + s.nodes.vy[n] * s.nodes.vy[n] + s.nodes.vz[n] * s.nodes.vz[n]);
+    p[0] += m * s.nodes.vx[n];
+    p[1] += m * s.nodes.vy[n];
+    p[2] += m * s.nodes.vz[n];
+  }
+  s.tally.kinetic = 0.5 * ke;
+  s.tally.momentum = p;
+  result_.momentum0 = p;
+  result_.initial_energy = s.tally.total();
+  dt_ = dt_first_ = result_.min_dt = time_step_.cfl_safety * initial_hex_time_step(s, params_.viscosity);
+  result_.dt_first = dt_first_;
+}
+
+bool Simulation3::stop(std::string reason) {
+  result_.ok = false;
+  result_.error = std::move(reason);
+  return false;
+}
+
+bool Simulation3::step() {
+  State3& s = state_;
+  if (!result_.ok || s.t >= scene_.end_time * (1.0 - 1e-12)) return false;
+  const double dt = std::min(dt_, scene_.end_time - s.t);
+  calc_forces_for_hexes(s, hourglass_);
+  advance_nodes_3d(s, dt);
+  s.t += dt;
+  ++result_.steps;
+  const ElementUpdate update = update_hexes(s, params_, dt);
+  if (!update.ok()) return stop(update.error);
+  const double none = std::numeric_limits<double>::infinity();  // no contact in this slice
+  const StepChoice next = next_time_step({update.dt_min, none, none}, dt_first_, time_step_);
+  if (!next.ok()) return stop(next.error);
+  dt_ = next.dt;
+  result_.min_dt = std::min(result_.min_dt, dt_);
+  const double e = s.tally.total();
+  if (std::abs(e - result_.initial_energy) > scene_.solver.energy_error_limit * result_.initial_energy)
+    return stop("energy error beyond solver.energy_error_limit");
+  if (result_.steps >= scene_.solver.max_steps) return stop("reached solver.max_steps");
+  return true;
+}
+
+RunResult3 Simulation3::finish() {
+  const State3& s = state_;
+  result_.time = s.t;
+  result_.final_energy = s.tally.total();
+  result_.hourglass_energy = s.tally.hourglass_work;
+  result_.energy_error = result_.initial_energy > 0
+                             ? std::abs(result_.final_energy - result_.initial_energy) / result_.initial_energy
+                             : 0.0;
+  result_.momentum = s.tally.momentum;
+  result_.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  if (result_.steps > 0 && s.elems.size() > 0)
+    result_.us_per_element_cycle = 1e6 * result_.wall_s / (double(result_.steps) * s.elems.size());
+  return result_;
+}
+
+RunResult3 Simulation3::run() {
+  begin();
+  while (step()) {}
+  return finish();
+}
+
+}  // namespace hvi

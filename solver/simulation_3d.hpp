@@ -1,0 +1,73 @@
+#pragma once
+// The 3D formulation's run (issue 15, first slice): hexahedra with one-point integration and
+// hourglass control, the axisymmetric path's materials, EOS, viscosity, time-step control and
+// energy accounting, symmetry planes and rigid walls as velocity constraints. Not yet here:
+// contact between parts, failure and conversion to particles, measurements, outcome and output;
+// a 3D scene is built in code (tests) until the scene format gains `formulation`.
+#include <array>
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "element_forces_3d.hpp"
+#include "element_update_3d.hpp"
+#include "hex_mesher.hpp"
+#include "scene.hpp"
+#include "state_3d.hpp"
+#include "time_step_control.hpp"
+
+namespace hvi {
+
+// Nodes on the plane x_axis = value (within 1e-9 of the mesh's extent) get the velocity
+// components in `fix` held at zero: a symmetry plane fixes its normal component, a frictionless
+// rigid wall too, a confined side its normal.
+struct PlaneConstraint {
+  int axis = 0;  // 0 x, 1 y, 2 z
+  double value = 0;
+  std::uint8_t fix = kFree3;
+};
+
+struct Scene3 {
+  std::string name;
+  std::vector<PartSpec> parts;  // material, EOS and strength of each part (its geometry is in `mesh`)
+  std::vector<std::array<double, 3>> velocity;  // initial velocity of each part (m/s)
+  Mesh3 mesh;
+  std::vector<PlaneConstraint> constraints;
+  SolverSpec solver;  // cfl_safety, viscosity, hourglass_coefficient, energy_error_limit, dt_collapse_ratio, max_steps
+  double end_time = 0;  // s
+};
+
+struct RunResult3 {
+  bool ok = true;
+  std::string error;
+  long steps = 0;
+  double time = 0, dt_first = 0, min_dt = 0;
+  double initial_energy = 0, final_energy = 0, energy_error = 0;  // J; |E - E0| / E0
+  double hourglass_energy = 0;  // J
+  std::array<double, 3> momentum0{}, momentum{};  // kg m/s
+  double wall_s = 0, us_per_element_cycle = 0;
+};
+
+class Simulation3 {
+ public:
+  explicit Simulation3(const Scene3& scene);
+  void begin();
+  bool step();  // false once the run has ended (end time or an error)
+  RunResult3 finish();
+  RunResult3 run();
+  const State3& state() const { return state_; }
+  State3& state() { return state_; }
+
+ private:
+  bool stop(std::string reason);
+  Scene3 scene_;
+  HourglassParams hourglass_;
+  ElementUpdateParams params_;
+  TimeStepParams time_step_;
+  State3 state_;
+  RunResult3 result_;
+  double dt_ = 0, dt_first_ = 0;
+  std::chrono::steady_clock::time_point wall_start_;
+};
+
+}  // namespace hvi

@@ -1,0 +1,87 @@
+#pragma once
+// The 3D formulation's state (issue 15): nodes and 8-node hexahedra, structure-of-arrays like the
+// axisymmetric stores (stores.hpp), with true masses and volumes where those are per radian.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "strength.hpp"
+
+namespace hvi {
+
+// Velocity components held at zero: a symmetry plane (x = 0, y = 0 for a quarter model of a
+// normal impact, y = 0 for the half model of an oblique one), a confined side, a rigid wall.
+enum NodeConstraint3 : std::uint8_t { kFree3 = 0, kFixX = 1, kFixY = 2, kFixZ = 4 };
+
+struct NodeStore3 {
+  std::vector<double> x, y, z;  // position x^n
+  std::vector<double> vx, vy, vz;  // v^{n-1/2}, then v^{n+1/2} after the update
+  std::vector<double> fx, fy, fz;  // total force
+  std::vector<double> fx_hourglass, fy_hourglass, fz_hourglass;  // its hourglass share
+  std::vector<double> mass;
+  std::vector<int> part;
+  std::vector<std::uint8_t> constraint;
+
+  int size() const { return static_cast<int>(x.size()); }
+  void resize(int n) {
+    for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &fx_hourglass, &fy_hourglass, &fz_hourglass, &mass})
+      v->assign(n, 0.0);
+    part.assign(n, 0);
+    constraint.assign(n, kFree3);
+  }
+};
+
+struct HexElementStore {
+  std::vector<std::array<int, 8>> nodes;
+  std::vector<int> part;
+  std::vector<std::uint8_t> alive;
+  std::vector<double> s_xx, s_yy, s_zz, s_xy, s_yz, s_zx;  // deviatoric stress
+  std::vector<double> pressure, viscosity;
+  std::vector<double> energy;  // internal energy (J)
+  std::vector<double> plastic_strain, temperature, damage;
+  std::vector<double> mass, volume0, volume;
+  std::vector<double> sound_speed;
+
+  int size() const { return static_cast<int>(nodes.size()); }
+  void resize(int n) {
+    nodes.assign(n, {});
+    part.assign(n, 0);
+    alive.assign(n, 1);
+    for (auto* v : {&s_xx, &s_yy, &s_zz, &s_xy, &s_yz, &s_zx, &pressure, &viscosity, &energy, &plastic_strain,
+                    &temperature, &damage, &mass, &volume0, &volume, &sound_speed})
+      v->assign(n, 0.0);
+  }
+};
+
+inline DeviatoricState3 deviatoric_state_of(const HexElementStore& e, int i) {
+  return {e.s_xx[i], e.s_yy[i], e.s_zz[i], e.s_xy[i], e.s_yz[i], e.s_zx[i], e.plastic_strain[i], e.temperature[i]};
+}
+inline void store_deviatoric_state(HexElementStore& e, int i, const DeviatoricState3& st) {
+  e.s_xx[i] = st.s_xx;
+  e.s_yy[i] = st.s_yy;
+  e.s_zz[i] = st.s_zz;
+  e.s_xy[i] = st.s_xy;
+  e.s_yz[i] = st.s_yz;
+  e.s_zx[i] = st.s_zx;
+  e.plastic_strain[i] = st.plastic_strain;
+  e.temperature[i] = st.temperature;
+}
+
+// The energy terms the loops accumulate (full-body joules; the ledger of energy_ledger.hpp in 3D).
+struct EnergyTally3 {
+  double kinetic = 0;
+  double internal = 0;  // mean of the internal energies at n and n+1
+  double internal_end_of_step = 0;
+  double hourglass_work = 0;
+  std::array<double, 3> momentum{};
+  double total() const { return kinetic + internal + hourglass_work; }
+};
+
+struct State3 {
+  NodeStore3 nodes;
+  HexElementStore elems;
+  double t = 0;
+  EnergyTally3 tally;
+};
+
+}  // namespace hvi

@@ -1,0 +1,193 @@
+// The 3D formulation in motion (issue 15, first slice): an elastic wave against its closed form,
+// a Taylor bar as a quarter model against the axisymmetric solver on the same cells, and a
+// spinning free block for conservation and objectivity.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "simulation.hpp"
+#include "simulation_3d.hpp"
+#include "test_support.hpp"
+
+using namespace hvi;
+
+namespace {
+
+PartSpec aluminium(const std::string& name, EosKind eos, StrengthKind strength) {
+  PartSpec p;
+  p.name = name;
+  p.material_name = "aa6061-t6";
+  p.material = test::aa6061();
+  p.eos = eos;
+  p.strength = strength;
+  return p;
+}
+
+int nearest_node(const NodeStore3& nodes, double x, double y, double z) {
+  int best = 0;
+  double best_d = 1e300;
+  for (int n = 0; n < nodes.size(); ++n) {
+    const double d = std::hypot(nodes.x[n] - x, nodes.y[n] - y, nodes.z[n] - z);
+    if (d < best_d) {
+      best_d = d;
+      best = n;
+    }
+  }
+  return best;
+}
+
+double crossing_time(const std::vector<double>& t, const std::vector<double>& v, double level) {
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if ((v[i - 1] - level) * (v[i] - level) <= 0 && v[i] != v[i - 1])
+      return t[i - 1] + (level - v[i - 1]) / (v[i] - v[i - 1]) * (t[i] - t[i - 1]);
+  return -1;
+}
+
+}  // namespace
+
+// A laterally confined elastic column (uniaxial strain) moving at -V stops against a rigid wall
+// at z = 0: the wave runs up at c_L = sqrt((K + 4G/3)/rho) and leaves the column at rest under
+// sigma_zz = -rho c_L V. Timing between two stations removes the start-up; 2% as in 2D.
+TEST(Solid3D, ConfinedColumnWaveSpeedAndStress) {
+  Scene3 scene;
+  scene.name = "column-3d";
+  scene.parts = {aluminium("column", EosKind::linear, StrengthKind::elastic)};
+  const double v = 20.0;
+  scene.velocity = {{0.0, 0.0, -v}};
+  add_box(scene.mesh, {{0, 0, 0}, {0.5e-3, 0.5e-3, 50e-3}, {2, 2, 200}}, 0);
+  scene.constraints.push_back({2, 0.0, kFixZ});  // the wall
+  scene.end_time = 7e-6;
+  Simulation3 sim(scene);
+  for (auto& c : sim.state().nodes.constraint) c |= kFixX | kFixY;  // confined: every node
+  const int lower = nearest_node(sim.state().nodes, 0, 0, 10e-3), upper = nearest_node(sim.state().nodes, 0, 0, 35e-3);
+  std::vector<double> t, v_lower, v_upper;
+  sim.begin();
+  while (sim.step()) {
+    t.push_back(sim.state().t);
+    v_lower.push_back(sim.state().nodes.vz[lower]);
+    v_upper.push_back(sim.state().nodes.vz[upper]);
+  }
+  const RunResult3 r = sim.finish();
+  ASSERT_TRUE(r.ok) << r.error;
+  const Material m = test::aa6061();
+  const double c_l = std::sqrt((m.bulk_modulus() + 4.0 / 3.0 * m.shear_modulus()) / m.density);
+  const double t1 = crossing_time(t, v_lower, -0.5 * v), t2 = crossing_time(t, v_upper, -0.5 * v);
+  ASSERT_GT(t1, 0);
+  ASSERT_GT(t2, t1);
+  const double measured = 25e-3 / (t2 - t1);
+  // the stress behind the front, in the elements between the wall and 8 mm
+  const HexElementStore& e = sim.state().elems;
+  double szz = 0;
+  int count = 0;
+  for (int k = 0; k < e.size(); ++k) {
+    double zc = 0;
+    for (int n : e.nodes[k]) zc += sim.state().nodes.z[n] / 8;
+    if (zc > 8e-3) continue;
+    szz += e.s_zz[k] - e.pressure[k];
+    ++count;
+  }
+  szz /= count;
+  const double sigma = -m.density * c_l * v;
+  std::printf("3D column: wave speed %.1f m/s (closed form %.1f, %.3f%%), sigma_zz %.3f MPa (%.3f MPa, %.2f%%), "
+              "energy error %.2e, %ld steps, %.3f us per element cycle\n",
+              measured, c_l, 100 * (measured / c_l - 1), szz / 1e6, sigma / 1e6, 100 * (szz / sigma - 1),
+              r.energy_error, r.steps, r.us_per_element_cycle);
+  EXPECT_NEAR(measured, c_l, 0.02 * c_l);
+  EXPECT_NEAR(szz, sigma, 0.02 * std::abs(sigma));
+  EXPECT_NEAR(v_lower.back(), 0.0, 0.05 * v);
+}
+
+// Taylor impact of an AA6061-T6 bar (R = 4 mm, L = 20 mm, 250 m/s) on a rigid frictionless wall:
+// the quarter model (symmetry planes x = 0 and y = 0, the wall v_z = 0 at z = 0) against the
+// axisymmetric solver with cells of the same size (0.5 mm). Final length within 2% (the two
+// integrate the same continuum; the 3D section is a 32-sided polygon, 0.6% less area), the
+// foot's radius within 5%.
+TEST(Solid3D, TaylorBarQuarterModelMatchesTheAxisymmetricBar) {
+  const double R = 4e-3, L = 20e-3, V = 250.0, end = 40e-6;
+  // axisymmetric
+  Scene s2 = test::blocks_scene("taylor-2d", end * 1e6);
+  auto bar = test::block("bar", 0, R * 1e3, 0, L * 1e3, 8, 40, EosKind::mie_gruneisen, StrengthKind::mjc);
+  bar.velocity_z = -V;
+  s2.parts = {bar};
+  s2.solver.failure = false;
+  Simulation sim2(s2, {});
+  NodeStore& n2 = sim2.state().nodes;
+  for (int n = 0; n < n2.size(); ++n)
+    if (n2.z[n] == 0.0) {
+      n2.constraint[n] |= kFixAxial;
+      n2.vz[n] = 0.0;
+    }
+  const RunResult r2 = sim2.run();
+  ASSERT_EQ(r2.status, RunStatus::ok) << r2.error;
+  double length2 = 0, foot2 = 0;
+  for (int n = 0; n < n2.size(); ++n) {
+    length2 = std::max(length2, n2.z[n]);
+    if (std::abs(n2.z[n]) < 1e-9) foot2 = std::max(foot2, n2.r[n]);
+  }
+  // 3D quarter model
+  Scene3 s3;
+  s3.name = "taylor-3d";
+  s3.parts = {aluminium("bar", EosKind::mie_gruneisen, StrengthKind::mjc)};
+  s3.velocity = {{0, 0, -V}};
+  add_quarter_cylinder(s3.mesh, {R, 0.0, L, 4, 40}, 0);
+  s3.constraints = {{0, 0.0, kFixX}, {1, 0.0, kFixY}, {2, 0.0, kFixZ}};
+  s3.end_time = end;
+  Simulation3 sim3(s3);
+  const RunResult3 r3 = sim3.run();
+  ASSERT_TRUE(r3.ok) << r3.error;
+  const NodeStore3& n3 = sim3.state().nodes;
+  double length3 = 0, foot3 = 0;
+  for (int n = 0; n < n3.size(); ++n) {
+    length3 = std::max(length3, n3.z[n]);
+    if (std::abs(n3.z[n]) < 1e-9) foot3 = std::max(foot3, std::hypot(n3.x[n], n3.y[n]));
+  }
+  std::printf("Taylor bar: final length %.3f mm (axisymmetric %.3f, %+.2f%%), foot radius %.3f mm (%.3f, %+.2f%%); "
+              "3D energy error %.2e (2D %.2e), hourglass %.2f%% of the initial energy, %d hexes, %ld steps, "
+              "%.2f s, %.3f us per element cycle (2D %.3f)\n",
+              length3 * 1e3, length2 * 1e3, 100 * (length3 / length2 - 1), foot3 * 1e3, foot2 * 1e3,
+              100 * (foot3 / foot2 - 1), r3.energy_error, r2.energy_error, 100 * r3.hourglass_energy / r3.initial_energy,
+              sim3.state().elems.size(), r3.steps, r3.wall_s, r3.us_per_element_cycle, r2.us_per_element_cycle);
+  EXPECT_LT(length2, 0.95 * L);  // it did deform plastically
+  EXPECT_NEAR(length3, length2, 0.02 * length2);
+  EXPECT_NEAR(foot3, foot2, 0.05 * foot2);
+  EXPECT_LT(r3.energy_error, 1e-2);
+}
+
+// A free elastic block spinning about a skew axis and translating: no force acts, so momentum is
+// kept to round-off, the energy within 0.5%, and a rigid rotation makes no stress (the objective
+// rate): the largest von Mises stress stays below 1% of what the same angle of rotation would
+// give as a strain, G * theta.
+TEST(Solid3D, SpinningBlockKeepsMomentumEnergyAndMakesNoStress) {
+  Scene3 scene;
+  scene.name = "spinning-block";
+  scene.parts = {aluminium("block", EosKind::linear, StrengthKind::elastic)};
+  scene.velocity = {{10.0, -5.0, 3.0}};
+  add_box(scene.mesh, {{-2e-3, -2e-3, -2e-3}, {2e-3, 2e-3, 2e-3}, {6, 6, 6}}, 0);
+  scene.end_time = 20e-6;
+  Simulation3 sim(scene);
+  // omega about (1, 2, 2)/3 at 2000 rad/s: rim speed 5.7 m/s, 0.04 rad in the run
+  const double w[3] = {2000.0 / 3, 4000.0 / 3, 4000.0 / 3};
+  NodeStore3& nodes = sim.state().nodes;
+  for (int n = 0; n < nodes.size(); ++n) {
+    nodes.vx[n] += w[1] * nodes.z[n] - w[2] * nodes.y[n];
+    nodes.vy[n] += w[2] * nodes.x[n] - w[0] * nodes.z[n];
+    nodes.vz[n] += w[0] * nodes.y[n] - w[1] * nodes.x[n];
+  }
+  const RunResult3 r = sim.run();
+  ASSERT_TRUE(r.ok) << r.error;
+  const HexElementStore& e = sim.state().elems;
+  double vm_max = 0;
+  for (int k = 0; k < e.size(); ++k) vm_max = std::max(vm_max, von_mises(deviatoric_state_of(e, k)));
+  const double theta = 2000.0 * scene.end_time, g_theta = test::aa6061().shear_modulus() * theta;
+  double dp = 0, p = 0;
+  for (int k = 0; k < 3; ++k) {
+    dp = std::max(dp, std::abs(r.momentum[k] - r.momentum0[k]));
+    p = std::max(p, std::abs(r.momentum0[k]));
+  }
+  std::printf("spinning block: energy error %.2e, momentum change %.2e of %.2e, largest von Mises %.3f MPa "
+              "(G theta %.1f MPa), %ld steps\n",
+              r.energy_error, dp, p, vm_max / 1e6, g_theta / 1e6, r.steps);
+  EXPECT_LT(r.energy_error, 5e-3);
+  EXPECT_LT(dp, 1e-12 * p);
+  EXPECT_LT(vm_max, 0.01 * g_theta);
+}
