@@ -11,7 +11,8 @@ void add_box(Mesh3& mesh, const BoxSpec& box, int part) {
   const int nx = box.cells[0], ny = box.cells[1], nz = box.cells[2];
   if (nx < 1 || ny < 1 || nz < 1) throw std::invalid_argument("box: every direction needs at least one cell");
   for (int k = 0; k < 3; ++k)
-    if (!(box.hi[k] > box.lo[k])) throw std::invalid_argument("box: upper corner " + std::to_string(k) + " not above lower");
+    if (!(box.hi[k] > box.lo[k]))
+      throw std::invalid_argument("box: upper corner " + std::to_string(k) + " not above lower");
   const int first = mesh.num_nodes();
   auto node = [&](int i, int j, int k) { return first + i + (nx + 1) * (j + (ny + 1) * k); };
   for (int k = 0; k <= nz; ++k)

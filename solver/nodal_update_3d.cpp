@@ -2,23 +2,25 @@
 
 namespace hvi {
 
-void advance_nodes_3d(State3& s, double dt) {
+void advance_nodes_3d(State3& s, double dt_kick, double dt) {
   NodeStore3& nodes = s.nodes;
   const int nn = nodes.size();
-  double ke = 0, px = 0, py = 0, pz = 0, whg = 0;
+  double ke = 0, px = 0, py = 0, pz = 0, whg = 0, wc = 0;
   for (int n = 0; n < nn; ++n) {
     if (!(nodes.mass[n] > 0.0)) continue;
     const double inv_m = 1.0 / nodes.mass[n];
-    double vx = nodes.vx[n] + dt * nodes.fx[n] * inv_m;
-    double vy = nodes.vy[n] + dt * nodes.fy[n] * inv_m;
-    double vz = nodes.vz[n] + dt * nodes.fz[n] * inv_m;
+    double vx = nodes.vx[n] + dt_kick * nodes.fx[n] * inv_m;
+    double vy = nodes.vy[n] + dt_kick * nodes.fy[n] * inv_m;
+    double vz = nodes.vz[n] + dt_kick * nodes.fz[n] * inv_m;
     const std::uint8_t c = nodes.constraint[n];
     if (c & kFixX) vx = 0.0;
     if (c & kFixY) vy = 0.0;
     if (c & kFixZ) vz = 0.0;
-    // The work of the hourglass force with the mean of the two half-step velocities, as in 2D.
-    whg -= nodes.fx_hourglass[n] * 0.5 * (vx + nodes.vx[n]) + nodes.fy_hourglass[n] * 0.5 * (vy + nodes.vy[n]) +
-           nodes.fz_hourglass[n] * 0.5 * (vz + nodes.vz[n]);
+    // The work of the hourglass and contact forces with the mean of the two half-step velocities,
+    // as in 2D (exactly the kinetic-energy change leapfrog gives them).
+    const double ux = 0.5 * (vx + nodes.vx[n]), uy = 0.5 * (vy + nodes.vy[n]), uz = 0.5 * (vz + nodes.vz[n]);
+    whg -= nodes.fx_hourglass[n] * ux + nodes.fy_hourglass[n] * uy + nodes.fz_hourglass[n] * uz;
+    wc -= nodes.fx_contact[n] * ux + nodes.fy_contact[n] * uy + nodes.fz_contact[n] * uz;
     nodes.vx[n] = vx;
     nodes.vy[n] = vy;
     nodes.vz[n] = vz;
@@ -34,7 +36,9 @@ void advance_nodes_3d(State3& s, double dt) {
   }
   s.tally.kinetic = 0.5 * ke;
   s.tally.momentum = {px, py, pz};
-  s.tally.hourglass_work += whg * dt;
+  // a force's work is what it gave the kinetic energy: over the kick
+  s.tally.hourglass_work += whg * dt_kick;
+  s.tally.contact_work += wc * dt_kick;
 }
 
 }  // namespace hvi

@@ -25,7 +25,8 @@ State3 initial_state_3d(const Scene3& scene, const std::vector<PartModel>& model
   nodes.resize(nn);
   elems.resize(ne);
   double extent = 0;
-  for (int n = 0; n < nn; ++n) extent = std::max({extent, std::abs(mesh.x[n]), std::abs(mesh.y[n]), std::abs(mesh.z[n])});
+  for (int n = 0; n < nn; ++n)
+    extent = std::max({extent, std::abs(mesh.x[n]), std::abs(mesh.y[n]), std::abs(mesh.z[n])});
   for (int n = 0; n < nn; ++n) {
     nodes.x[n] = mesh.x[n];
     nodes.y[n] = mesh.y[n];
@@ -78,6 +79,9 @@ Simulation3::Simulation3(const Scene3& scene)
   params_.viscosity.linear = scene.solver.bulk_viscosity_linear;
   params_.failure = false;
   state_ = initial_state_3d(scene_, params_.models);
+  contact_ = std::make_unique<PenaltyContact3>(state_.nodes, state_.elems, static_cast<int>(scene.parts.size()),
+                                               scene.solver.contact_penalty, scene.solver.contact_damping,
+                                               scene.solver.contact_closing_fraction);
 }
 
 void Simulation3::begin() {
@@ -96,7 +100,8 @@ void Simulation3::begin() {
   s.tally.momentum = p;
   result_.momentum0 = p;
   result_.initial_energy = s.tally.total();
-  dt_ = dt_first_ = result_.min_dt = time_step_.cfl_safety * initial_hex_time_step(s, params_.viscosity);
+  dt_ = dt_first_ = result_.min_dt =
+      std::min(time_step_.cfl_safety * initial_hex_time_step(s, params_.viscosity), contact_->time_step_limit(s.nodes));
   result_.dt_first = dt_first_;
 }
 
@@ -111,13 +116,17 @@ bool Simulation3::step() {
   if (!result_.ok || s.t >= scene_.end_time * (1.0 - 1e-12)) return false;
   const double dt = std::min(dt_, scene_.end_time - s.t);
   calc_forces_for_hexes(s, hourglass_);
-  advance_nodes_3d(s, dt);
+  contact_->apply(s.nodes, dt);
+  // the first kick spans the first step: the initial velocities stand for v^{-1/2}, as in 2D
+  advance_nodes_3d(s, result_.steps == 0 ? dt : 0.5 * (dt_last_ + dt), dt);
+  dt_last_ = dt;
   s.t += dt;
   ++result_.steps;
   const ElementUpdate update = update_hexes(s, params_, dt);
   if (!update.ok()) return stop(update.error);
-  const double none = std::numeric_limits<double>::infinity();  // no contact in this slice
-  const StepChoice next = next_time_step({update.dt_min, none, none}, dt_first_, time_step_);
+  const double no_particles = std::numeric_limits<double>::infinity();
+  const StepChoice next =
+      next_time_step({update.dt_min, contact_->time_step_limit(s.nodes), no_particles}, dt_first_, time_step_);
   if (!next.ok()) return stop(next.error);
   dt_ = next.dt;
   result_.min_dt = std::min(result_.min_dt, dt_);
@@ -133,6 +142,7 @@ RunResult3 Simulation3::finish() {
   result_.time = s.t;
   result_.final_energy = s.tally.total();
   result_.hourglass_energy = s.tally.hourglass_work;
+  result_.contact_energy = s.tally.contact_work;
   result_.energy_error = result_.initial_energy > 0
                              ? std::abs(result_.final_energy - result_.initial_energy) / result_.initial_energy
                              : 0.0;

@@ -1,17 +1,20 @@
 #pragma once
 // The 3D formulation's run (issue 15, first slice): hexahedra with one-point integration and
 // hourglass control, the axisymmetric path's materials, EOS, viscosity, time-step control and
-// energy accounting, symmetry planes and rigid walls as velocity constraints. Not yet here:
-// contact between parts, failure and conversion to particles, measurements, outcome and output;
+// energy accounting, node-to-face penalty contact between parts (penalty_contact_3d.hpp),
+// symmetry planes and rigid walls as velocity constraints. Not yet here: failure and conversion
+// to particles, measurements, outcome and output;
 // a 3D scene is built in code (tests) until the scene format gains `formulation`.
 #include <array>
 #include <chrono>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "element_forces_3d.hpp"
 #include "element_update_3d.hpp"
 #include "hex_mesher.hpp"
+#include "penalty_contact_3d.hpp"
 #include "scene.hpp"
 #include "state_3d.hpp"
 #include "time_step_control.hpp"
@@ -33,7 +36,9 @@ struct Scene3 {
   std::vector<std::array<double, 3>> velocity;  // initial velocity of each part (m/s)
   Mesh3 mesh;
   std::vector<PlaneConstraint> constraints;
-  SolverSpec solver;  // cfl_safety, viscosity, hourglass_coefficient, energy_error_limit, dt_collapse_ratio, max_steps
+  // cfl_safety, viscosity, hourglass_coefficient, contact_penalty, contact_damping,
+  // contact_closing_fraction, energy_error_limit, dt_collapse_ratio, max_steps
+  SolverSpec solver;
   double end_time = 0;  // s
 };
 
@@ -43,7 +48,7 @@ struct RunResult3 {
   long steps = 0;
   double time = 0, dt_first = 0, min_dt = 0;
   double initial_energy = 0, final_energy = 0, energy_error = 0;  // J; |E - E0| / E0
-  double hourglass_energy = 0;  // J
+  double hourglass_energy = 0, contact_energy = 0;  // J
   std::array<double, 3> momentum0{}, momentum{};  // kg m/s
   double wall_s = 0, us_per_element_cycle = 0;
 };
@@ -65,8 +70,9 @@ class Simulation3 {
   ElementUpdateParams params_;
   TimeStepParams time_step_;
   State3 state_;
+  std::unique_ptr<PenaltyContact3> contact_;
   RunResult3 result_;
-  double dt_ = 0, dt_first_ = 0;
+  double dt_ = 0, dt_first_ = 0, dt_last_ = 0;
   std::chrono::steady_clock::time_point wall_start_;
 };
 

@@ -3,6 +3,7 @@
 // axisymmetric stores (stores.hpp), with true masses and volumes where those are per radian.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "strength.hpp"
@@ -18,13 +19,15 @@ struct NodeStore3 {
   std::vector<double> vx, vy, vz;  // v^{n-1/2}, then v^{n+1/2} after the update
   std::vector<double> fx, fy, fz;  // total force
   std::vector<double> fx_hourglass, fy_hourglass, fz_hourglass;  // its hourglass share
+  std::vector<double> fx_contact, fy_contact, fz_contact;  // its contact share
   std::vector<double> mass;
   std::vector<int> part;
   std::vector<std::uint8_t> constraint;
 
   int size() const { return static_cast<int>(x.size()); }
   void resize(int n) {
-    for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &fx_hourglass, &fy_hourglass, &fz_hourglass, &mass})
+    for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &fx_hourglass, &fy_hourglass, &fz_hourglass, &fx_contact,
+                    &fy_contact, &fz_contact, &mass})
       v->assign(n, 0.0);
     part.assign(n, 0);
     constraint.assign(n, kFree3);
@@ -73,8 +76,9 @@ struct EnergyTally3 {
   double internal = 0;  // mean of the internal energies at n and n+1
   double internal_end_of_step = 0;
   double hourglass_work = 0;
+  double contact_work = 0;  // absorbed by the contact forces
   std::array<double, 3> momentum{};
-  double total() const { return kinetic + internal + hourglass_work; }
+  double total() const { return kinetic + internal + hourglass_work + contact_work; }
 };
 
 struct State3 {

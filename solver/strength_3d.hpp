@@ -25,8 +25,7 @@ inline void rotate_deviator(DeviatoricState3& st, double w_x, double w_y, double
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       R[i][j] = (i == j ? 1.0 : 0.0) + sin_a * K[i][j] + one_minus_cos * (n[i] * n[j] - (i == j ? 1.0 : 0.0));
-  const double S[3][3] = {
-      {st.s_xx, st.s_xy, st.s_zx}, {st.s_xy, st.s_yy, st.s_yz}, {st.s_zx, st.s_yz, st.s_zz}};
+  const double S[3][3] = {{st.s_xx, st.s_xy, st.s_zx}, {st.s_xy, st.s_yy, st.s_yz}, {st.s_zx, st.s_yz, st.s_zz}};
   double RS[3][3] = {}, out[3][3] = {};
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)

@@ -159,7 +159,8 @@ TEST(HexMesher, QuarterCylinderCoversTheQuarterDisc) {
     on_x0 += mesh.x[n] == 0.0;
     on_y0 += mesh.y[n] == 0.0;
   }
-  const double exact = std::numbers::pi * R * R * L / 4, chord = 16 * std::sin(std::numbers::pi / 32) / (std::numbers::pi / 2);
+  const double exact = std::numbers::pi * R * R * L / 4,
+               chord = 16 * std::sin(std::numbers::pi / 32) / (std::numbers::pi / 2);
   std::printf("quarter cylinder: %d hexes, volume %.6e (exact %.6e, polygon %.6e)\n", mesh.num_elems(), v, exact,
               exact * chord);
   EXPECT_NEAR(v, exact, 2e-3 * exact);

@@ -88,10 +88,11 @@ TEST(Solid3D, ConfinedColumnWaveSpeedAndStress) {
   }
   szz /= count;
   const double sigma = -m.density * c_l * v;
-  std::printf("3D column: wave speed %.1f m/s (closed form %.1f, %.3f%%), sigma_zz %.3f MPa (%.3f MPa, %.2f%%), "
-              "energy error %.2e, %ld steps, %.3f us per element cycle\n",
-              measured, c_l, 100 * (measured / c_l - 1), szz / 1e6, sigma / 1e6, 100 * (szz / sigma - 1),
-              r.energy_error, r.steps, r.us_per_element_cycle);
+  std::printf(
+      "3D column: wave speed %.1f m/s (closed form %.1f, %.3f%%), sigma_zz %.3f MPa (%.3f MPa, %.2f%%), "
+      "energy error %.2e, %ld steps, %.3f us per element cycle\n",
+      measured, c_l, 100 * (measured / c_l - 1), szz / 1e6, sigma / 1e6, 100 * (szz / sigma - 1), r.energy_error,
+      r.steps, r.us_per_element_cycle);
   EXPECT_NEAR(measured, c_l, 0.02 * c_l);
   EXPECT_NEAR(szz, sigma, 0.02 * std::abs(sigma));
   EXPECT_NEAR(v_lower.back(), 0.0, 0.05 * v);
@@ -141,12 +142,13 @@ TEST(Solid3D, TaylorBarQuarterModelMatchesTheAxisymmetricBar) {
     length3 = std::max(length3, n3.z[n]);
     if (std::abs(n3.z[n]) < 1e-9) foot3 = std::max(foot3, std::hypot(n3.x[n], n3.y[n]));
   }
-  std::printf("Taylor bar: final length %.3f mm (axisymmetric %.3f, %+.2f%%), foot radius %.3f mm (%.3f, %+.2f%%); "
-              "3D energy error %.2e (2D %.2e), hourglass %.2f%% of the initial energy, %d hexes, %ld steps, "
-              "%.2f s, %.3f us per element cycle (2D %.3f)\n",
-              length3 * 1e3, length2 * 1e3, 100 * (length3 / length2 - 1), foot3 * 1e3, foot2 * 1e3,
-              100 * (foot3 / foot2 - 1), r3.energy_error, r2.energy_error, 100 * r3.hourglass_energy / r3.initial_energy,
-              sim3.state().elems.size(), r3.steps, r3.wall_s, r3.us_per_element_cycle, r2.us_per_element_cycle);
+  std::printf(
+      "Taylor bar: final length %.3f mm (axisymmetric %.3f, %+.2f%%), foot radius %.3f mm (%.3f, %+.2f%%); "
+      "3D energy error %.2e (2D %.2e), hourglass %.2f%% of the initial energy, %d hexes, %ld steps, "
+      "%.2f s, %.3f us per element cycle (2D %.3f)\n",
+      length3 * 1e3, length2 * 1e3, 100 * (length3 / length2 - 1), foot3 * 1e3, foot2 * 1e3, 100 * (foot3 / foot2 - 1),
+      r3.energy_error, r2.energy_error, 100 * r3.hourglass_energy / r3.initial_energy, sim3.state().elems.size(),
+      r3.steps, r3.wall_s, r3.us_per_element_cycle, r2.us_per_element_cycle);
   EXPECT_LT(length2, 0.95 * L);  // it did deform plastically
   EXPECT_NEAR(length3, length2, 0.02 * length2);
   EXPECT_NEAR(foot3, foot2, 0.05 * foot2);
@@ -184,10 +186,96 @@ TEST(Solid3D, SpinningBlockKeepsMomentumEnergyAndMakesNoStress) {
     dp = std::max(dp, std::abs(r.momentum[k] - r.momentum0[k]));
     p = std::max(p, std::abs(r.momentum0[k]));
   }
-  std::printf("spinning block: energy error %.2e, momentum change %.2e of %.2e, largest von Mises %.3f MPa "
-              "(G theta %.1f MPa), %ld steps\n",
-              r.energy_error, dp, p, vm_max / 1e6, g_theta / 1e6, r.steps);
+  std::printf(
+      "spinning block: energy error %.2e, momentum change %.2e of %.2e, largest von Mises %.3f MPa "
+      "(G theta %.1f MPa), %ld steps\n",
+      r.energy_error, dp, p, vm_max / 1e6, g_theta / 1e6, r.steps);
   EXPECT_LT(r.energy_error, 5e-3);
   EXPECT_LT(dp, 1e-12 * p);
   EXPECT_LT(vm_max, 0.01 * g_theta);
+}
+
+// Symmetric Al-on-Al flyer plate in uniaxial strain through the 3D contact: the plateau pressure
+// is the Hugoniot's rho0 (c0 + s u_p) u_p with u_p = V/2, within 3% as in 2D, at 2 and 6.7 km/s
+// (the contact must be stiff enough to carry a 90 GPa shock).
+namespace {
+void check_flyer_plate_3d(double impact_speed, double end_us, double depth_min_mm, double depth_max_mm) {
+  Scene3 scene;
+  scene.name = "flyer-plate-3d";
+  scene.parts = {aluminium("flyer", EosKind::mie_gruneisen, StrengthKind::mjc),
+                 aluminium("target", EosKind::mie_gruneisen, StrengthKind::mjc)};
+  scene.velocity = {{0, 0, -impact_speed}, {0, 0, 0}};
+  add_box(scene.mesh, {{0, 0, 0}, {0.5e-3, 0.5e-3, 4e-3}, {2, 2, 32}}, 0);
+  add_box(scene.mesh, {{0, 0, -12e-3}, {0.5e-3, 0.5e-3, -0.005e-3}, {2, 2, 96}}, 1);
+  scene.end_time = end_us * 1e-6;
+  Simulation3 sim(scene);
+  for (auto& c : sim.state().nodes.constraint) c |= kFixX | kFixY;  // confined: uniaxial strain
+  for (int n = 0; n < sim.state().nodes.size(); ++n) sim.state().nodes.vx[n] = sim.state().nodes.vy[n] = 0;
+  const RunResult3 r = sim.run();
+  ASSERT_TRUE(r.ok) << r.error;
+  const HexElementStore& e = sim.state().elems;
+  const NodeStore3& n = sim.state().nodes;
+  double p = 0, up = 0;
+  int count = 0;
+  for (int k = 0; k < e.size(); ++k) {
+    if (e.part[k] != 1) continue;
+    double zc = 0, vz = 0;
+    for (int i : e.nodes[k]) {
+      zc += n.z[i] / 8;
+      vz += n.vz[i] / 8;
+    }
+    if (zc < -depth_max_mm * 1e-3 || zc > -depth_min_mm * 1e-3) continue;
+    p += e.pressure[k];
+    up += -vz;
+    ++count;
+  }
+  ASSERT_GT(count, 10);
+  p /= count;
+  up /= count;
+  const double u = 0.5 * impact_speed, hugoniot = 2700.0 * (5240.0 + 1.40 * u) * u;
+  std::printf(
+      "3D flyer plate at %.0f m/s: plateau %.3f GPa, Hugoniot %.3f GPa (%+.2f%%), u_p %.1f m/s (%+.2f%%), "
+      "energy error %.2e, contact energy %.2e of %.2e J, %ld steps\n",
+      impact_speed, p / 1e9, hugoniot / 1e9, 100 * (p / hugoniot - 1), up, 100 * (up / u - 1), r.energy_error,
+      r.contact_energy, r.initial_energy, r.steps);
+  EXPECT_NEAR(p, hugoniot, 0.03 * hugoniot);
+  EXPECT_NEAR(up, u, 0.02 * u);
+  EXPECT_LT(r.energy_error, 0.01);
+}
+}  // namespace
+
+TEST(Solid3D, FlyerPlateHugoniotPressureThroughContact) { check_flyer_plate_3d(2000.0, 1.0, 1.5, 4.0); }
+TEST(Solid3D, HypervelocityFlyerPlateHugoniotPressureThroughContact) { check_flyer_plate_3d(6700.0, 0.6, 1.0, 3.0); }
+
+// Two elastic blocks collide and separate, as a quarter model (symmetry planes x = 0, y = 0):
+// total energy (kinetic + internal + hourglass + contact) within 0.5%, axial momentum to
+// round-off (the planes only take x and y reactions), as the 2D test asks.
+TEST(Solid3D, ElasticImpactConservesEnergyAndAxialMomentum) {
+  Scene3 scene;
+  scene.name = "elastic-impact-3d";
+  scene.parts = {aluminium("flyer", EosKind::linear, StrengthKind::elastic),
+                 aluminium("target", EosKind::linear, StrengthKind::elastic)};
+  scene.velocity = {{0, 0, -50.0}, {0, 0, 0}};
+  add_box(scene.mesh, {{0, 0, 0}, {1.5e-3, 1.5e-3, 3e-3}, {6, 6, 12}}, 0);
+  add_box(scene.mesh, {{0, 0, -6e-3}, {2.5e-3, 2.5e-3, -0.02e-3}, {10, 10, 24}}, 1);
+  scene.constraints = {{0, 0.0, kFixX}, {1, 0.0, kFixY}};
+  scene.end_time = 6e-6;
+  Simulation3 sim(scene);
+  const RunResult3 r = sim.run();
+  ASSERT_TRUE(r.ok) << r.error;
+  double flyer_pz = 0;
+  const NodeStore3& n = sim.state().nodes;
+  for (int i = 0; i < n.size(); ++i)
+    if (n.part[i] == 0) flyer_pz += n.mass[i] * n.vz[i];
+  std::printf(
+      "3D elastic impact: energy error %.3e, axial momentum change %.3e of %.3e, flyer keeps %.1f%% of its "
+      "momentum, %ld steps, %.3f us per element cycle\n",
+      r.energy_error, std::abs(r.momentum[2] - r.momentum0[2]), std::abs(r.momentum0[2]),
+      100 * flyer_pz / r.momentum0[2], r.steps, r.us_per_element_cycle);
+  const EnergyTally3& t = sim.state().tally;
+  std::printf("  end: kinetic %.4e, internal %.4e, hourglass %.4e, contact %.4e J; start %.4e J\n", t.kinetic,
+              t.internal, t.hourglass_work, t.contact_work, r.initial_energy);
+  EXPECT_LT(r.energy_error, 5e-3);
+  EXPECT_LT(std::abs(r.momentum[2] - r.momentum0[2]), 1e-11 * std::abs(r.momentum0[2]));
+  EXPECT_LT(flyer_pz / r.momentum0[2], 0.5);  // the collision really happened
 }
