@@ -1,9 +1,12 @@
 #pragma once
 // Hexahedral meshes for the 3D formulation (issue 15): the mesh of all parts of a 3D scene before
-// it becomes solver state. This first slice meshes boxes (bars, columns, plates of uniform cells);
-// the cube-sphere projectile and graded plates come with the 3D scenes.
+// it becomes solver state: boxes, quarter cylinders (bars), plates graded away from the impact
+// point and spheres without degenerate elements, as the quarter (x >= 0, y >= 0) of a normal
+// impact or the half (y >= 0) of an oblique one.
 #include <array>
 #include <vector>
+
+#include "scene.hpp"
 
 namespace hvi {
 
@@ -35,5 +38,21 @@ struct QuarterCylinderSpec {
   int cells_z = 1;
 };
 void add_quarter_cylinder(Mesh3& mesh, const QuarterCylinderSpec& spec, int part);
+
+// Which part of the scene the mesh holds: the quarter x >= 0, y >= 0 (symmetry planes x = 0 and
+// y = 0: a normal impact) or the half y >= 0 (the plane y = 0: an impact oblique in the x-z plane).
+enum class Symmetry3 { quarter, half };
+
+// A circular plate r <= radius, z in [front_z - thickness, front_z], as the butterfly of
+// add_quarter_cylinder with its inner square over the fine zone (cells of spec.size) and its ring
+// graded as the axisymmetric plate is (plate_radial_nodes: along the x axis the nodes are the 2D
+// plate's); round(thickness / size) layers.
+void add_plate_3d(Mesh3& mesh, int part, double thickness, double radius, double front_z, const MeshSpec& spec,
+                  double fine_radius, Symmetry3 symmetry);
+
+// A solid sphere centred at (0, 0, center_z), edges about `size`: a cube-sphere (an inner block
+// with convex sides inside six shells whose outer nodes lie on the sphere), cut by the symmetry
+// planes, which are planes of its mesh.
+void add_ball(Mesh3& mesh, int part, double diameter, double center_z, double size, Symmetry3 symmetry);
 
 }  // namespace hvi

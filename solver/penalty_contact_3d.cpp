@@ -342,8 +342,8 @@ double PenaltyContact3::time_step_limit(const NodeStore3& nodes) const {
   std::vector<double> speed(parts, 0.0);
   for (int p = 0; p < parts; ++p)
     for (int n : surfaces_[p].nodes)
-      speed[p] = std::max(speed[p], std::sqrt(nodes.vx[n] * nodes.vx[n] + nodes.vy[n] * nodes.vy[n] +
-                                              nodes.vz[n] * nodes.vz[n]));
+      speed[p] = std::max(speed[p],
+                          std::sqrt(nodes.vx[n] * nodes.vx[n] + nodes.vy[n] * nodes.vy[n] + nodes.vz[n] * nodes.vz[n]));
   for (int a = 0; a < parts; ++a)
     for (int b = a + 1; b < parts; ++b) {
       const double closing = speed[a] + speed[b];

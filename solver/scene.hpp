@@ -33,6 +33,9 @@ struct PartSpec {
   int cells_r = 0, cells_z = 0;
 
   double velocity_r = 0, velocity_z = 0;  // initial velocity
+  // sphere, 3D formulation only (issue 15): the velocity's angle from the plate normal (rad), in
+  // the x-z plane; the speed stays |velocity_z|
+  double obliquity = 0;
   bool confine_radial = false;  // v_r = 0 on every node (laterally confined: 1D strain)
   bool fix_outer_edge = false;  // plate: nodes of the front-facing outer edge fixed in z (SPEC §1)
 };

@@ -39,6 +39,9 @@ State3 initial_state_3d(const Scene3& scene, const std::vector<PartModel>& model
     const double pos[3] = {mesh.x[n], mesh.y[n], mesh.z[n]};
     for (const PlaneConstraint& c : scene.constraints)
       if (std::abs(pos[c.axis] - c.value) <= 1e-9 * extent) nodes.constraint[n] |= c.fix;
+  }
+  for (const auto& [n, fix] : scene.node_constraints) nodes.constraint[n] |= fix;
+  for (int n = 0; n < nn; ++n) {
     if (nodes.constraint[n] & kFixX) nodes.vx[n] = 0;
     if (nodes.constraint[n] & kFixY) nodes.vy[n] = 0;
     if (nodes.constraint[n] & kFixZ) nodes.vz[n] = 0;

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "element_forces_3d.hpp"
@@ -36,6 +37,7 @@ struct Scene3 {
   std::vector<std::array<double, 3>> velocity;  // initial velocity of each part (m/s)
   Mesh3 mesh;
   std::vector<PlaneConstraint> constraints;
+  std::vector<std::pair<int, std::uint8_t>> node_constraints;  // (node, fixed components), e.g. a plate's held rim
   // cfl_safety, viscosity, hourglass_coefficient, contact_penalty, contact_damping,
   // contact_closing_fraction, energy_error_limit, dt_collapse_ratio, max_steps
   SolverSpec solver;

@@ -3,13 +3,16 @@
 // axisymmetric one it shares its physics with.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "hex_mesher.hpp"
 #include "hexahedron.hpp"
 #include "material_io.hpp"
 #include "material_point.hpp"
+#include "mesher.hpp"
 #include "part_model.hpp"
 #include "strength_3d.hpp"
 
@@ -209,4 +212,85 @@ TEST(Strength3D, RotationKeepsTheDeviatorNorm) {
   for (int i = 0; i < 1000; ++i) rotate_deviator(st, 3e5, -1e5, 2e5, 1e-6);
   EXPECT_NEAR(von_mises(st), before, 1e-12 * before);
   EXPECT_NEAR(st.s_xx + st.s_yy + st.s_zz, trace, 1e-6 * before);
+}
+
+namespace {
+// Total volume of a mesh's hexes, with every element checked for positive corner Jacobians.
+double mesh_volume(const Mesh3& mesh, int& inverted) {
+  double v = 0;
+  inverted = 0;
+  for (const auto& hex : mesh.hexes) {
+    double x[8], y[8], z[8];
+    for (int i = 0; i < 8; ++i) {
+      x[i] = mesh.x[hex[i]];
+      y[i] = mesh.y[hex[i]];
+      z[i] = mesh.z[hex[i]];
+    }
+    inverted += !hex_corners_positive(x, y, z);
+    v += hex_geometry(x, y, z).volume;
+  }
+  return v;
+}
+}  // namespace
+
+// The cube-sphere as a quarter and as a half: every element valid, the volume that of the sphere
+// to its facets' chord error (bounded by the inscribed polyhedron: within 2% at 8 cells across the
+// radius), the half twice the quarter, the nodes of x = 0 and y = 0 exactly on the planes, and no
+// node left unused (the blocks' shared nodes merged).
+TEST(HexMesher, CubeSphereQuarterAndHalf) {
+  const double D = 6e-3, h = 0.4e-3;
+  Mesh3 quarter, half;
+  add_ball(quarter, 0, D, 1e-3, h, Symmetry3::quarter);
+  add_ball(half, 0, D, 1e-3, h, Symmetry3::half);
+  int bad_q, bad_h;
+  const double vq = mesh_volume(quarter, bad_q), vh = mesh_volume(half, bad_h);
+  const double exact = std::numbers::pi * D * D * D / 6;
+  std::printf(
+      "cube-sphere D = 6 mm, h = 0.4 mm: quarter %d hexes, %d nodes, volume %.4f of the sphere's quarter; "
+      "half %d hexes\n",
+      quarter.num_elems(), quarter.num_nodes(), vq / (exact / 4), half.num_elems());
+  EXPECT_EQ(bad_q, 0);
+  EXPECT_EQ(bad_h, 0);
+  EXPECT_NEAR(vq, exact / 4, 0.02 * exact / 4);
+  EXPECT_LE(vq, exact / 4);  // facets inside the sphere
+  EXPECT_NEAR(vh, 2 * vq, 1e-12 * vh);
+  EXPECT_EQ(half.num_elems(), 2 * quarter.num_elems());
+  std::vector<int> used(quarter.num_nodes(), 0);
+  for (const auto& hex : quarter.hexes)
+    for (int n : hex) used[n] = 1;
+  EXPECT_EQ(std::count(used.begin(), used.end(), 0), 0);
+  double x_min = 1, y_min = 1;
+  for (int n = 0; n < quarter.num_nodes(); ++n) {
+    x_min = std::min(x_min, quarter.x[n]);
+    y_min = std::min(y_min, quarter.y[n]);
+  }
+  EXPECT_EQ(x_min, 0.0);
+  EXPECT_EQ(y_min, 0.0);
+}
+
+// The graded plate: its volume is the disc's to the chord error, its nodes along the x axis are
+// the axisymmetric plate's radial nodes, and the half is twice the quarter.
+TEST(HexMesher, GradedPlateFollowsTheAxisymmetricNodes) {
+  MeshSpec spec;
+  spec.size = 0.25e-3;
+  const double R = 20e-3, t = 1e-3, fine = 3e-3;
+  Mesh3 quarter, half;
+  add_plate_3d(quarter, 0, t, R, 0.0, spec, fine, Symmetry3::quarter);
+  add_plate_3d(half, 0, t, R, 0.0, spec, fine, Symmetry3::half);
+  int bad_q, bad_h;
+  const double vq = mesh_volume(quarter, bad_q), vh = mesh_volume(half, bad_h);
+  const double exact = std::numbers::pi * R * R * t / 4;
+  std::printf("graded plate R = 20 mm, fine 3 mm, h = 0.25 mm: quarter %d hexes, volume %.5f of the disc's quarter\n",
+              quarter.num_elems(), vq / exact);
+  EXPECT_EQ(bad_q, 0);
+  EXPECT_EQ(bad_h, 0);
+  EXPECT_NEAR(vq, exact, 2e-3 * exact);
+  EXPECT_NEAR(vh, 2 * vq, 1e-12 * vh);
+  const std::vector<double> rn = plate_radial_nodes(R, spec.size, fine, spec.growth, spec.max_size);
+  std::vector<double> on_axis;
+  for (int n = 0; n < quarter.num_nodes(); ++n)
+    if (quarter.y[n] == 0.0 && quarter.z[n] == 0.0) on_axis.push_back(quarter.x[n]);
+  std::sort(on_axis.begin(), on_axis.end());
+  ASSERT_EQ(on_axis.size(), rn.size());
+  for (std::size_t i = 0; i < rn.size(); ++i) EXPECT_NEAR(on_axis[i], rn[i], 1e-12) << i;
 }

@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
+#include "scene_3d.hpp"
+#include "scene_io.hpp"
 #include "simulation.hpp"
 #include "simulation_3d.hpp"
 #include "test_support.hpp"
@@ -278,4 +281,48 @@ TEST(Solid3D, ElasticImpactConservesEnergyAndAxialMomentum) {
   EXPECT_LT(r.energy_error, 5e-3);
   EXPECT_LT(std::abs(r.momentum[2] - r.momentum0[2]), 1e-11 * std::abs(r.momentum0[2]));
   EXPECT_LT(flyer_pz / r.momentum0[2], 0.5);  // the collision really happened
+}
+
+// The scene's own sphere and plate in 3D (scene_3d: cube-sphere, graded butterfly plate, quarter
+// model, held rim) against the axisymmetric run of the same scene and cells: a 3 mm sphere at
+// 0.3 km/s on a 4 mm plate, elastoplastic (no failure), 3 us after contact. The crater depth on
+// the axis within 5% (the sphere's 3D facets and the 2D butterfly differ at the contact point),
+// the share of the projectile's momentum the plate took within 3% of the 2D share (each of its own
+// sphere's: the 3D facets hold 1.2% less volume), and the 3D ledger within 1%.
+TEST(Solid3D, SphereOnPlateQuarterModelMatchesTheAxisymmetricRun) {
+  Scene scene = load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/sphere_on_plate.json",
+                           {"projectile.diameter_mm=3", "projectile.velocity_km_s=0.3", "target.radius_mm=8",
+                            "time.end_us=3", "time.snapshots_us=[]", "output.hdf5=false", "solver.failure=false"});
+  Simulation sim2(scene, {});
+  const RunResult r2 = sim2.run();
+  ASSERT_EQ(r2.status, RunStatus::ok) << r2.error;
+  const NodeStore& n2 = sim2.state().nodes;
+  double depth2 = 0, plate_pz2 = 0;
+  for (int n = 0; n < n2.size(); ++n) {
+    if (n2.part[n] != 1) continue;
+    if (n2.r[n] == 0.0) depth2 = std::max(depth2, -n2.z[n] * (n2.z[n] > -1e-3));
+    plate_pz2 += n2.mass[n] * n2.vz[n];
+  }
+  const double share2 = plate_pz2 / sim2.state().parts[0].impulse.initial;
+  Simulation3 sim3(scene_3d(scene));
+  const RunResult3 r3 = sim3.run();
+  ASSERT_TRUE(r3.ok) << r3.error;
+  const NodeStore3& n3 = sim3.state().nodes;
+  double depth3 = 0, plate_pz3 = 0;
+  for (int n = 0; n < n3.size(); ++n) {
+    if (n3.part[n] != 1) continue;
+    if (n3.x[n] == 0.0 && n3.y[n] == 0.0) depth3 = std::max(depth3, -n3.z[n] * (n3.z[n] > -1e-3));
+    plate_pz3 += n3.mass[n] * n3.vz[n];
+  }
+  const double share3 = plate_pz3 / r3.momentum0[2];
+  std::printf(
+      "sphere on plate: crater depth on the axis %.4f mm (axisymmetric %.4f, %+.2f%%), the plate took %.2f%% "
+      "of the projectile's momentum (%.2f%%, %+.2f%%); 3D %d hexes, %ld steps, %.1f s, %.3f us per element "
+      "cycle, energy error %.2e (2D %.2e)\n",
+      depth3 * 1e3, depth2 * 1e3, 100 * (depth3 / depth2 - 1), 100 * share3, 100 * share2, 100 * (share3 / share2 - 1),
+      sim3.state().elems.size(), r3.steps, r3.wall_s, r3.us_per_element_cycle, r3.energy_error, r2.energy_error);
+  EXPECT_GT(depth2, 0.05e-3);  // a real crater
+  EXPECT_NEAR(depth3, depth2, 0.05 * depth2);
+  EXPECT_NEAR(share3, share2, 0.03 * share2);
+  EXPECT_LT(r3.energy_error, 0.01);
 }
