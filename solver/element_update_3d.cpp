@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "failure.hpp"
 #include "hexahedron.hpp"
 #include "material_point.hpp"
 #include "printf_string.hpp"
@@ -20,7 +21,7 @@ void gather(const NodeStore3& nodes, const std::array<int, 8>& nd, double x[8], 
 }
 }  // namespace
 
-ElementUpdate update_hexes(State3& s, const ElementUpdateParams& params, double dt) {
+ElementUpdate update_hexes(State3& s, const ElementUpdateParams& params, double dt, FailedElements& failed) {
   const NodeStore3& nodes = s.nodes;
   HexElementStore& elems = s.elems;
   double dt_min = std::numeric_limits<double>::max();
@@ -41,10 +42,22 @@ ElementUpdate update_hexes(State3& s, const ElementUpdateParams& params, double 
     }
     const HexGeometry gh = hex_geometry(xh, yh, zh);
     const HexGeometry gn = hex_geometry(x, y, z);
-    if (!(gn.volume > 0.0) || !hex_corners_positive(x, y, z))
+    const bool failure = params.failure;
+    if (!(gn.volume > 0.0) || !hex_corners_positive(x, y, z)) {
+      if (failure) {  // leaves the mesh as a particle with the state it had, as in 2D
+        failed.add(e, FailureMode::none, ConversionCause::folded);
+        internal += elems.energy[e];
+        continue;
+      }
       return {0.0, "element " + std::to_string(e) + " of part '" + params.part_names[elems.part[e]] +
                        "' inverted (a corner folded)"};
+    }
     const RateOfDeformation3 d = hex_rate_of_deformation(gh, vx, vy, vz);
+    if (failure && -d.trace * dt > kCrushPerStep) {
+      failed.add(e, FailureMode::none, ConversionCause::crushed);
+      internal += elems.energy[e];
+      continue;
+    }
     const double v_old = elems.volume[e], v_new = gn.volume, v0 = elems.volume0[e];
     const double dv = v_new - v_old;
     const double rho = elems.mass[e] / v_new;
@@ -67,12 +80,30 @@ ElementUpdate update_hexes(State3& s, const ElementUpdateParams& params, double 
     elems.viscosity[e] = q;
     elems.volume[e] = v_new;
     internal += pu.energy;
+    if (failure) {  // the step's Cockcroft–Latham damage (failure.hpp); the criteria read it after the update
+      const double dp = mp.plastic_strain_increment;
+      if (dp > 0.0 && model.cockcroft_latham_wc > 0.0) {
+        const double p = pu.pressure;
+        const double s1 = largest_principal_stress(st.s_xx - p, st.s_yy - p, st.s_zz - p, st.s_xy, st.s_yz, st.s_zx);
+        if (s1 > 0.0) elems.damage[e] += cockcroft_latham_increment(s1, dp, model.cockcroft_latham_wc);
+      }
+    }
     const double k = eos_bulk_stiffness(model.eos, mu, pu.energy / v0, pu.pressure);
     const double c = sound_speed(model, k, rho);
-    if (!(c > 0.0 && std::isfinite(c)))
+    if (!(c > 0.0 && std::isfinite(c))) {
+      if (failure) {
+        failed.add(e, FailureMode::none, ConversionCause::no_sound_speed);
+        continue;
+      }
       return {0.0, "element " + std::to_string(e) + " has no real sound speed" + printf_string(" (mu = %.3f)", mu)};
+    }
     elems.sound_speed[e] = c;
-    dt_min = std::min(dt_min, element_time_step(params.viscosity, length, c, d.trace));
+    const double dt_e = element_time_step(params.viscosity, length, c, d.trace);
+    if (failure && dt_e < params.erosion_dt) {
+      failed.add(e, FailureMode::none, ConversionCause::small_step);
+      continue;
+    }
+    dt_min = std::min(dt_min, dt_e);
   }
   s.tally.internal = 0.5 * (s.tally.internal_end_of_step + internal);
   s.tally.internal_end_of_step = internal;

@@ -16,6 +16,22 @@ inline double largest_principal_stress(double srr, double szz, double stt, doubl
   return std::max(centre + std::sqrt(half * half + srz * srz), stt);
 }
 
+// The largest principal stress of a 3D stress state (Pa): the largest eigenvalue of the symmetric
+// tensor, by the trigonometric solution of its characteristic cubic (Smith, Commun. ACM 4, 168,
+// 1961).
+inline double largest_principal_stress(double sxx, double syy, double szz, double sxy, double syz, double szx) {
+  const double off = sxy * sxy + syz * syz + szx * szx;
+  const double q = (sxx + syy + szz) / 3.0;
+  const double a = sxx - q, b = syy - q, c = szz - q;
+  const double p2 = a * a + b * b + c * c + 2.0 * off;
+  if (!(p2 > 0.0)) return q;  // isotropic
+  const double p = std::sqrt(p2 / 6.0);
+  // det((A - q I) / p) / 2, in [-1, 1] up to round-off
+  const double det = a * (b * c - syz * syz) - sxy * (sxy * c - syz * szx) + szx * (sxy * syz - b * szx);
+  const double r = std::clamp(det / (2.0 * p * p * p), -1.0, 1.0);
+  return q + 2.0 * p * std::cos(std::acos(r) / 3.0);
+}
+
 // Cockcroft–Latham damage increment d omega = max(sigma_I, 0) d eps_p / Wc (0 while the largest
 // principal stress is compressive).
 inline double cockcroft_latham_increment(double sigma_1, double plastic_strain_increment, double wc) {

@@ -41,4 +41,39 @@ void advance_nodes_3d(State3& s, double dt_kick, double dt) {
   s.tally.contact_work += wc * dt_kick;
 }
 
+void advance_particles_3d(State3& s, double dt_kick, double dt, bool mirror_x, bool mirror_y) {
+  ParticleStore3& P = s.particles;
+  double ke = 0, px = 0, py = 0, pz = 0, wc = 0;
+  for (int i = 0; i < P.size(); ++i) {
+    const double inv_m = 1.0 / P.mass[i];
+    const double vx = P.vx[i] + dt_kick * P.fx[i] * inv_m, vy = P.vy[i] + dt_kick * P.fy[i] * inv_m,
+                 vz = P.vz[i] + dt_kick * P.fz[i] * inv_m;
+    wc -= P.fx[i] * 0.5 * (vx + P.vx[i]) + P.fy[i] * 0.5 * (vy + P.vy[i]) + P.fz[i] * 0.5 * (vz + P.vz[i]);
+    P.vx[i] = vx;
+    P.vy[i] = vy;
+    P.vz[i] = vz;
+    P.x[i] += dt * vx;
+    P.y[i] += dt * vy;
+    P.z[i] += dt * vz;
+    if (mirror_x && P.x[i] < 0.0) {
+      P.x[i] = -P.x[i];
+      P.vx[i] = -P.vx[i];
+    }
+    if (mirror_y && P.y[i] < 0.0) {
+      P.y[i] = -P.y[i];
+      P.vy[i] = -P.vy[i];
+    }
+    ke += P.mass[i] * (vx * vx + vy * vy + vz * vz);
+    px += P.mass[i] * P.vx[i];
+    py += P.mass[i] * P.vy[i];
+    pz += P.mass[i] * vz;
+    P.fx[i] = P.fy[i] = P.fz[i] = 0.0;
+  }
+  s.tally.kinetic += 0.5 * ke;
+  s.tally.momentum[0] += px;
+  s.tally.momentum[1] += py;
+  s.tally.momentum[2] += pz;
+  s.tally.contact_work += wc * dt_kick;
+}
+
 }  // namespace hvi

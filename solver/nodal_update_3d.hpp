@@ -12,4 +12,10 @@ namespace hvi {
 
 void advance_nodes_3d(State3& s, double dt_kick, double dt);
 
+// The particles the same way, under their contact forces. On a symmetry plane (x = 0 when
+// mirror_x, y = 0 when mirror_y) a sphere whose centre crosses turns as its mirror image does:
+// the position and the normal velocity reflected. Their kinetic energy and momentum join the
+// nodes' tallies, the work of their contact forces the contact work.
+void advance_particles_3d(State3& s, double dt_kick, double dt, bool mirror_x, bool mirror_y);
+
 }  // namespace hvi

@@ -8,11 +8,6 @@ namespace hvi {
 
 namespace {
 
-struct Box {
-  double r0, r1, z0, z1;
-  double area() const { return (r1 - r0) * (z1 - z0); }
-};
-
 // Overlap fraction below which a neighbour is left out: round-off of touching boxes.
 constexpr double kNegligibleOverlap = 1e-9;
 
@@ -22,60 +17,89 @@ NonlocalAverage::NonlocalAverage(const State& s, const std::vector<double>& leng
   const ElementStore& elems = s.elems;
   const NodeStore& nodes = s.nodes;
   const int ne = elems.size();
-  offset_.assign(ne + 1, 0);
-  std::vector<Box> box(ne);
-  std::vector<double> rc(ne), zc(ne);
+  std::vector<ElementBox> box(ne);
   for (int e = 0; e < ne; ++e) {
-    Box b{1e30, -1e30, 1e30, -1e30};
+    ElementBox& b = box[e];
+    b.lo[0] = b.lo[1] = 1e30;
+    b.hi[0] = b.hi[1] = -1e30;
     double r = 0, z = 0;
     for (int n : elems.nodes[e]) {
-      b.r0 = std::min(b.r0, nodes.r[n]);
-      b.r1 = std::max(b.r1, nodes.r[n]);
-      b.z0 = std::min(b.z0, nodes.z[n]);
-      b.z1 = std::max(b.z1, nodes.z[n]);
+      b.lo[0] = std::min(b.lo[0], nodes.r[n]);
+      b.hi[0] = std::max(b.hi[0], nodes.r[n]);
+      b.lo[1] = std::min(b.lo[1], nodes.z[n]);
+      b.hi[1] = std::max(b.hi[1], nodes.z[n]);
       r += 0.25 * nodes.r[n];
       z += 0.25 * nodes.z[n];
     }
-    box[e] = b;
-    rc[e] = r;
-    zc[e] = z;
+    b.centre[0] = r;
+    b.centre[1] = z;
   }
+  *this = NonlocalAverage(2, box, elems.part, elems.volume0, length_per_part);
+}
+
+NonlocalAverage::NonlocalAverage(int dims, const std::vector<ElementBox>& box, const std::vector<int>& part_of,
+                                 const std::vector<double>& volume0, const std::vector<double>& length_per_part) {
+  const int ne = static_cast<int>(box.size());
+  offset_.assign(ne + 1, 0);
+  auto measure = [&](const ElementBox& b) {
+    double m = 1.0;
+    for (int k = 0; k < dims; ++k) m *= b.hi[k] - b.lo[k];
+    return m;
+  };
   // Per part, a grid of cells of side l; each element is listed in every cell its box covers.
   const int parts = static_cast<int>(length_per_part.size());
   std::vector<std::vector<std::pair<int, double>>> found(ne);
   for (int part = 0; part < parts; ++part) {
     const double l = length_per_part[part];
     if (!(l > 0.0)) continue;
-    auto key = [](long i, long j) { return (i << 32) ^ (j & 0xffffffffL); };
+    auto key = [](long i, long j, long k) { return (i << 42) ^ ((j & 0x1fffff) << 21) ^ (k & 0x1fffff); };
+    auto cell = [&](double x) { return std::lround(std::floor(x / l)); };
+    // the cells [lo, hi] a box covers, in each of the dims directions (the others: cell 0)
+    auto for_cells = [&](const double* lo, const double* hi, auto&& visit) {
+      long c0[3] = {0, 0, 0}, c1[3] = {0, 0, 0};
+      for (int k = 0; k < dims; ++k) {
+        c0[k] = cell(lo[k]);
+        c1[k] = cell(hi[k]);
+      }
+      for (long i = c0[0]; i <= c1[0]; ++i)
+        for (long j = c0[1]; j <= c1[1]; ++j)
+          for (long k = c0[2]; k <= c1[2]; ++k) visit(key(i, j, k));
+    };
     std::unordered_map<long, std::vector<int>> grid;
     for (int e = 0; e < ne; ++e) {
-      if (elems.part[e] != part) continue;
-      const Box& b = box[e];
-      for (long i = std::lround(std::floor(b.r0 / l)); i <= std::lround(std::floor(b.r1 / l)); ++i)
-        for (long j = std::lround(std::floor(b.z0 / l)); j <= std::lround(std::floor(b.z1 / l)); ++j)
-          grid[key(i, j)].push_back(e);
+      if (part_of[e] != part) continue;
+      for_cells(box[e].lo, box[e].hi, [&](long c) { grid[c].push_back(e); });
     }
     std::vector<int> candidates;
     for (int e = 0; e < ne; ++e) {
-      if (elems.part[e] != part) continue;
-      const Box w{rc[e] - 0.5 * l, rc[e] + 0.5 * l, zc[e] - 0.5 * l, zc[e] + 0.5 * l};
+      if (part_of[e] != part) continue;
+      double w0[3], w1[3];
+      for (int k = 0; k < 3; ++k) {
+        w0[k] = box[e].centre[k] - 0.5 * l;
+        w1[k] = box[e].centre[k] + 0.5 * l;
+      }
       candidates.clear();
-      for (long i = std::lround(std::floor(w.r0 / l)); i <= std::lround(std::floor(w.r1 / l)); ++i)
-        for (long j = std::lround(std::floor(w.z0 / l)); j <= std::lround(std::floor(w.z1 / l)); ++j) {
-          const auto it = grid.find(key(i, j));
-          if (it != grid.end()) candidates.insert(candidates.end(), it->second.begin(), it->second.end());
-        }
+      for_cells(w0, w1, [&](long c) {
+        const auto it = grid.find(c);
+        if (it != grid.end()) candidates.insert(candidates.end(), it->second.begin(), it->second.end());
+      });
       std::sort(candidates.begin(), candidates.end());
       candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
       std::vector<std::pair<int, double>> list;
       for (int other : candidates) {
-        const Box& b = box[other];
-        const double dr = std::min(w.r1, b.r1) - std::max(w.r0, b.r0);
-        const double dz = std::min(w.z1, b.z1) - std::max(w.z0, b.z0);
-        if (dr <= 0.0 || dz <= 0.0 || !(b.area() > 0.0)) continue;
-        const double fraction = dr * dz / b.area();
+        const ElementBox& b = box[other];
+        double overlap = 1.0;
+        bool apart = false;
+        for (int k = 0; k < dims; ++k) {
+          const double d = std::min(w1[k], b.hi[k]) - std::max(w0[k], b.lo[k]);
+          apart = apart || d <= 0.0;
+          overlap *= d;
+        }
+        const double size = measure(b);
+        if (apart || !(size > 0.0)) continue;
+        const double fraction = overlap / size;
         if (other != e && fraction < kNegligibleOverlap) continue;
-        list.push_back({other, fraction * elems.volume0[other]});
+        list.push_back({other, fraction * volume0[other]});
       }
       // Only itself: the mesh is at least as coarse as l here, the criterion stays local.
       if (list.size() > 1) found[e] = std::move(list);

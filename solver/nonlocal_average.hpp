@@ -20,6 +20,15 @@ class NonlocalAverage {
   // from the state's current (reference) geometry. Elements of other parts are never neighbours.
   NonlocalAverage(const State& s, const std::vector<double>& length_per_part);
 
+  // The same for any formulation: each element's reference bounding box and centre (the first
+  // `dims` coordinates: 2 in r-z, 3 in 3D; the window is a square or a cube of side l), its part
+  // and its reference volume (the weight's measure).
+  struct ElementBox {
+    double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0}, centre[3] = {0, 0, 0};
+  };
+  NonlocalAverage(int dims, const std::vector<ElementBox>& boxes, const std::vector<int>& part,
+                  const std::vector<double>& volume0, const std::vector<double>& length_per_part);
+
   // True when element e averages over neighbours; otherwise its own value is the average.
   bool averages(int e) const { return offset_[e + 1] > offset_[e]; }
 

@@ -25,17 +25,13 @@ double face_area(const NodeStore3& nodes, const std::array<int, 4>& f) {
   return 0.5 * std::sqrt(dot(c, c));
 }
 
-// Where a node stands against one face: the triangle (of the four about the centroid) its
-// projection falls in, the signed gap along that triangle's outward normal, and the weights of
-// the face's four nodes at the projection.
-struct FaceHit {
-  bool inside = false;
-  double gap = 0;
-  Vec normal{};
-  double w[4] = {};
-};
+std::int64_t face_key(const std::array<int, 4>& f) {
+  return (static_cast<std::int64_t>(f[0]) << 32) | static_cast<std::uint32_t>(f[2]);
+}
+}  // namespace
 
-FaceHit locate(const NodeStore3& nodes, const std::array<int, 4>& f, Vec p) {
+FaceHit locate_on_face(const NodeStore3& nodes, const std::array<int, 4>& f, const double pp[3]) {
+  const Vec p{pp[0], pp[1], pp[2]};
   Vec c[4];
   for (int i = 0; i < 4; ++i) c[i] = position(nodes, f[i]);
   const Vec g{0.25 * (c[0].x + c[1].x + c[2].x + c[3].x), 0.25 * (c[0].y + c[1].y + c[2].y + c[3].y),
@@ -58,7 +54,9 @@ FaceHit locate(const NodeStore3& nodes, const std::array<int, 4>& f, Vec p) {
     best_score = score;
     best.inside = score >= -kEndTolerance;
     best.gap = gap;
-    best.normal = n;
+    best.normal[0] = n.x;
+    best.normal[1] = n.y;
+    best.normal[2] = n.z;
     const double sa = std::clamp(la, 0.0, 1.0), sb = std::clamp(lb, 0.0, 1.0), sg = std::clamp(lg, 0.0, 1.0);
     const double sum = sa + sb + sg;
     for (double& w : best.w) w = 0.25 * sg / sum;
@@ -68,11 +66,6 @@ FaceHit locate(const NodeStore3& nodes, const std::array<int, 4>& f, Vec p) {
   return best;
 }
 
-std::int64_t face_key(const std::array<int, 4>& f) {
-  return (static_cast<std::int64_t>(f[0]) << 32) | static_cast<std::uint32_t>(f[2]);
-}
-}  // namespace
-
 PenaltyContact3::PenaltyContact3(const NodeStore3& nodes, const HexElementStore& elems, int num_parts,
                                  double penalty_scale, double damping_ratio, double closing_fraction)
     : surfaces_(num_parts),
@@ -80,40 +73,58 @@ PenaltyContact3::PenaltyContact3(const NodeStore3& nodes, const HexElementStore&
       penalty_scale_(penalty_scale),
       damping_ratio_(damping_ratio),
       closing_fraction_(closing_fraction) {
-  // A boundary face belongs to one live element only (found by its sorted node ids).
-  std::map<std::array<int, 4>, std::pair<int, int>> owner;  // sorted face -> (element, local face), -1 if shared
-  for (int e = 0; e < elems.size(); ++e) {
-    if (!elems.alive[e]) continue;
+  // The element across each face (or -1), found once by the faces' sorted node ids: the surfaces
+  // are then rebuilt from it whenever elements convert.
+  std::map<std::array<int, 4>, std::pair<int, int>> first_owner;
+  face_neighbour_.assign(elems.size(), {-1, -1, -1, -1, -1, -1});
+  for (int e = 0; e < elems.size(); ++e)
     for (int f = 0; f < 6; ++f) {
       std::array<int, 4> key;
       for (int i = 0; i < 4; ++i) key[i] = elems.nodes[e][kHexFaces[f][i]];
       std::sort(key.begin(), key.end());
-      auto [it, inserted] = owner.try_emplace(key, e, f);
-      if (!inserted) it->second = {-1, -1};
+      auto [it, inserted] = first_owner.try_emplace(key, e, f);
+      if (!inserted) {
+        face_neighbour_[e][f] = it->second.first;
+        face_neighbour_[it->second.first][it->second.second] = e;
+      }
     }
+  rebuild_surfaces(nodes, elems);
+}
+
+void PenaltyContact3::rebuild_surfaces(const NodeStore3& nodes, const HexElementStore& elems) {
+  // A surface face is a face of a live element with no live element across it (eroding contact:
+  // faces exposed by conversion join the surface), except on a symmetry plane.
+  for (auto& s : surfaces_) {
+    s.faces.clear();
+    s.behind.clear();
+    s.nodes.clear();
   }
   std::vector<char> on_surface(nodes.size(), 0);
   const std::uint8_t fix_of_axis[3] = {kFixX, kFixY, kFixZ};
-  for (const auto& [key, who] : owner) {
-    const auto [e, f] = who;
-    if (e < 0) continue;
-    std::array<int, 4> face;
-    for (int i = 0; i < 4; ++i) face[i] = elems.nodes[e][kHexFaces[f][i]];
-    bool on_plane = false;
-    for (int k = 0; k < 3 && !on_plane; ++k) {
-      const std::vector<double>& coord = k == 0 ? nodes.x : k == 1 ? nodes.y : nodes.z;
-      on_plane = std::all_of(face.begin(), face.end(), [&](int n) {
-        return (nodes.constraint[n] & fix_of_axis[k]) && coord[n] == coord[face[0]];
-      });
+  for (int e = 0; e < elems.size(); ++e) {
+    if (!elems.alive[e]) continue;
+    for (int f = 0; f < 6; ++f) {
+      const int nb = face_neighbour_[e][f];
+      if (nb >= 0 && elems.alive[nb]) continue;
+      std::array<int, 4> face;
+      for (int i = 0; i < 4; ++i) face[i] = elems.nodes[e][kHexFaces[f][i]];
+      bool on_plane = false;
+      for (int k = 0; k < 3 && !on_plane; ++k) {
+        const std::vector<double>& coord = k == 0 ? nodes.x : k == 1 ? nodes.y : nodes.z;
+        on_plane = std::all_of(face.begin(), face.end(), [&](int n) {
+          return (nodes.constraint[n] & fix_of_axis[k]) && coord[n] == coord[face[0]];
+        });
+      }
+      if (on_plane) continue;
+      ContactSurface3& s = surfaces_[elems.part[e]];
+      s.faces.push_back(face);
+      s.behind.push_back(e);
+      for (int n : face) on_surface[n] = 1;
     }
-    if (on_plane) continue;
-    ContactSurface3& s = surfaces_[elems.part[e]];
-    s.faces.push_back(face);
-    s.behind.push_back(e);
-    for (int n : face) on_surface[n] = 1;
   }
   for (int n = 0; n < nodes.size(); ++n)
     if (on_surface[n]) surfaces_[nodes.part[n]].nodes.push_back(n);
+  const int num_parts = static_cast<int>(surfaces_.size());
   median_extent_.assign(num_parts, 0.0);
   for (int p = 0; p < num_parts; ++p) {
     std::vector<double> extents;
@@ -210,8 +221,7 @@ int PenaltyContact3::contact_pair(NodeStore3& nodes, int slave_part, int master_
   const ContactSurface3& master = surfaces_[master_part];
   int active = 0;
   for (int n : surfaces_[slave_part].nodes) {
-    const Vec p = position(nodes, n);
-    const double pc[3] = {p.x, p.y, p.z};
+    const double pc[3] = {nodes.x[n], nodes.y[n], nodes.z[n]};
     int idx[3];
     bool outside = false;
     for (int k = 0; k < 3; ++k) {
@@ -230,7 +240,7 @@ int PenaltyContact3::contact_pair(NodeStore3& nodes, int slave_part, int master_
     for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
       const int f = cell_items_[k];
       const auto& face = master.faces[f];
-      const FaceHit h = locate(nodes, face, p);
+      const FaceHit h = locate_on_face(nodes, face, pc);
       if (!h.inside) continue;
       if (h.gap > -face_depth_[f] && h.gap < face_extent_[f] + face_depth_[f]) {
         // the local closing-speed limit (SPEC §9)
@@ -239,7 +249,7 @@ int PenaltyContact3::contact_pair(NodeStore3& nodes, int slave_part, int master_
           const Vec v = velocity(nodes, face[i]);
           vf = {vf.x + h.w[i] * v.x, vf.y + h.w[i] * v.y, vf.z + h.w[i] * v.z};
         }
-        const double closing = -dot(velocity(nodes, n) - vf, h.normal);
+        const double closing = -dot(velocity(nodes, n) - vf, Vec{h.normal[0], h.normal[1], h.normal[2]});
         if (closing > 0) local_dt_limit_ = std::min(local_dt_limit_, closing_fraction_ * face_extent_[f] / closing);
       }
       if (h.gap >= 0.0 || -h.gap > face_depth_[f] || kept) continue;
@@ -260,7 +270,7 @@ int PenaltyContact3::contact_pair(NodeStore3& nodes, int slave_part, int master_
     }
     const double m_slave = nodes.mass[n], m_reduced = m_slave * m_master / (m_slave + m_master);
     const double penetration = -hit.gap;
-    const double closing = -dot(velocity(nodes, n) - vf, hit.normal);
+    const double closing = -dot(velocity(nodes, n) - vf, Vec{hit.normal[0], hit.normal[1], hit.normal[2]});
     double increment = penetration - last_penetration_[n];
     const std::int64_t key = face_key(face);
     if (!touching_prev_[n] || face_[n] != key) {  // a new contact: from the node's own closing motion
@@ -274,7 +284,7 @@ int PenaltyContact3::contact_pair(NodeStore3& nodes, int slave_part, int master_
     const double spring = std::max(0.0, normal_force_[n] + k * increment);
     normal_force_[n] = spring;
     const double force = std::max(0.0, spring + 2.0 * damping_ratio_ * std::sqrt(k * m_reduced) * closing);
-    const double f[3] = {force * hit.normal.x, force * hit.normal.y, force * hit.normal.z};
+    const double f[3] = {force * hit.normal[0], force * hit.normal[1], force * hit.normal[2]};
     nodes.fx[n] += f[0];
     nodes.fy[n] += f[1];
     nodes.fz[n] += f[2];

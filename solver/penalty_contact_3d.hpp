@@ -16,6 +16,18 @@
 
 namespace hvi {
 
+// Where a point stands against one face (counter-clockwise from outside): the triangle, of the
+// four about the centroid, its projection falls in, the signed gap along that triangle's outward
+// normal, and the weights of the face's four nodes at the projection. `inside`: the projection
+// lies within the triangle (a small slack, so a point on an edge belongs to both faces).
+struct FaceHit {
+  bool inside = false;
+  double gap = 0;
+  double normal[3] = {0, 0, 0};
+  double w[4] = {0, 0, 0, 0};
+};
+FaceHit locate_on_face(const NodeStore3& nodes, const std::array<int, 4>& face, const double p[3]);
+
 struct ContactSurface3 {
   std::vector<std::array<int, 4>> faces;  // counter-clockwise seen from outside
   std::vector<int> behind;  // the element each face bounds
@@ -29,6 +41,9 @@ class PenaltyContact3 {
   PenaltyContact3(const NodeStore3& nodes, const HexElementStore& elems, int num_parts, double penalty_scale,
                   double damping_ratio, double closing_fraction);
 
+  // Called after elements convert: faces newly exposed become contact faces.
+  void rebuild_surfaces(const NodeStore3& nodes, const HexElementStore& elems);
+
   // Adds the contact forces to nodes.f* and records them in f*_contact. dt: the step about to be
   // taken. Returns the number of penetrating nodes.
   int apply(NodeStore3& nodes, double dt);
@@ -39,6 +54,7 @@ class PenaltyContact3 {
   double time_step_limit(const NodeStore3& nodes) const;
 
   const ContactSurface3& surface(int part) const { return surfaces_[part]; }
+  int num_parts() const { return static_cast<int>(surfaces_.size()); }
 
  private:
   struct Box {
@@ -50,6 +66,7 @@ class PenaltyContact3 {
 
   std::vector<ContactSurface3> surfaces_;
   const HexElementStore* elems_ = nullptr;
+  std::vector<std::array<int, 6>> face_neighbour_;  // the element across each face, or -1
   std::vector<std::uint8_t> touching_, touching_prev_;
   std::vector<double> normal_force_, last_penetration_;
   std::vector<std::int64_t> face_;  // the face each node touched: two opposite corners' ids

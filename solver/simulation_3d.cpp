@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "conversion_3d.hpp"
 #include "hexahedron.hpp"
 #include "nodal_update_3d.hpp"
 #include "part_model.hpp"
@@ -67,6 +68,10 @@ State3 initial_state_3d(const Scene3& scene, const std::vector<PartModel>& model
     for (int i = 0; i < 8; ++i) nodes.mass[mesh.hexes[e][i]] += 0.125 * elems.mass[e];
     elems.sound_speed[e] = reference_sound_speed(m);
   }
+  s.node_live_elems.assign(nn, 0);
+  for (int e = 0; e < ne; ++e)
+    for (int n : elems.nodes[e]) s.node_live_elems[n]++;
+  s.parts.assign(scene.parts.size(), PartRecord{});
   return s;
 }
 
@@ -80,11 +85,24 @@ Simulation3::Simulation3(const Scene3& scene)
   for (const auto& part : scene.parts) params_.part_names.push_back(part.name);
   params_.viscosity.quadratic = scene.solver.bulk_viscosity_quadratic;
   params_.viscosity.linear = scene.solver.bulk_viscosity_linear;
-  params_.failure = false;
+  params_.failure = scene.solver.failure;
   state_ = initial_state_3d(scene_, params_.models);
   contact_ = std::make_unique<PenaltyContact3>(state_.nodes, state_.elems, static_cast<int>(scene.parts.size()),
                                                scene.solver.contact_penalty, scene.solver.contact_damping,
                                                scene.solver.contact_closing_fraction);
+  ParticleContactParams pc;
+  pc.penalty_scale = scene.solver.particle_penalty;
+  pc.friction = scene.solver.friction;
+  pc.damping_ratio = scene.solver.particle_damping;
+  pc.closing_fraction = scene.solver.contact_closing_fraction;
+  particle_contact_ = std::make_unique<ParticleContact3>(pc);
+  if (params_.failure)
+    failure_check_ =
+        FailureCheck3(state_, params_.models, scene.solver.molten_conversion == MoltenConversion::released);
+  for (const PlaneConstraint& c : scene.constraints) {
+    mirror_x_ = mirror_x_ || (c.axis == 0 && c.value == 0.0 && (c.fix & kFixX));
+    mirror_y_ = mirror_y_ || (c.axis == 1 && c.value == 0.0 && (c.fix & kFixY));
+  }
 }
 
 void Simulation3::begin() {
@@ -120,17 +138,22 @@ bool Simulation3::step() {
   const double dt = std::min(dt_, scene_.end_time - s.t);
   calc_forces_for_hexes(s, hourglass_);
   contact_->apply(s.nodes, dt);
+  particle_contact_->apply(s.particles, s.nodes, *contact_, dt, dt_first_);
   // the first kick spans the first step: the initial velocities stand for v^{-1/2}, as in 2D
-  advance_nodes_3d(s, result_.steps == 0 ? dt : 0.5 * (dt_last_ + dt), dt);
+  const double dt_kick = result_.steps == 0 ? dt : 0.5 * (dt_last_ + dt);
+  advance_nodes_3d(s, dt_kick, dt);
+  advance_particles_3d(s, dt_kick, dt, mirror_x_, mirror_y_);
   dt_last_ = dt;
   s.t += dt;
   ++result_.steps;
-  const ElementUpdate update = update_hexes(s, params_, dt);
+  const ElementUpdate update = update_hexes(s, params_, dt, failed_);
   if (!update.ok()) return stop(update.error);
-  const double no_particles = std::numeric_limits<double>::infinity();
-  const StepChoice next =
-      next_time_step({update.dt_min, contact_->time_step_limit(s.nodes), no_particles}, dt_first_, time_step_);
+  if (params_.failure) failure_check_.run(s, failed_);
+  convert_failed_hexes(s, failed_, *contact_);
+  const StepChoice next = next_time_step(
+      {update.dt_min, contact_->time_step_limit(s.nodes), particle_contact_->time_step_limit()}, dt_first_, time_step_);
   if (!next.ok()) return stop(next.error);
+  ++result_.steps_limited_by[static_cast<int>(next.limited_by)];
   dt_ = next.dt;
   result_.min_dt = std::min(result_.min_dt, dt_);
   const double e = s.tally.total();
@@ -150,6 +173,8 @@ RunResult3 Simulation3::finish() {
                              ? std::abs(result_.final_energy - result_.initial_energy) / result_.initial_energy
                              : 0.0;
   result_.momentum = s.tally.momentum;
+  result_.particles = s.particles.size();
+  result_.converted = s.converted;
   result_.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
   if (result_.steps > 0 && s.elems.size() > 0)
     result_.us_per_element_cycle = 1e6 * result_.wall_s / (double(result_.steps) * s.elems.size());

@@ -2,8 +2,10 @@
 // The 3D formulation's run (issue 15, first slice): hexahedra with one-point integration and
 // hourglass control, the axisymmetric path's materials, EOS, viscosity, time-step control and
 // energy accounting, node-to-face penalty contact between parts (penalty_contact_3d.hpp),
-// symmetry planes and rigid walls as velocity constraints. Not yet here: failure and conversion
-// to particles, measurements, outcome and output;
+// symmetry planes and rigid walls as velocity constraints, the failure criteria with their
+// regularised damage (failure_check_3d.hpp) and conversion to DES spheres (conversion_3d.hpp)
+// with their contact (particle_contact_3d.hpp). Not yet here: SPH particles, measurements,
+// outcome and output;
 // a 3D scene is built in code (tests) until the scene format gains `formulation`.
 #include <array>
 #include <chrono>
@@ -14,7 +16,9 @@
 
 #include "element_forces_3d.hpp"
 #include "element_update_3d.hpp"
+#include "failure_check_3d.hpp"
 #include "hex_mesher.hpp"
+#include "particle_contact_3d.hpp"
 #include "penalty_contact_3d.hpp"
 #include "scene.hpp"
 #include "state_3d.hpp"
@@ -52,6 +56,11 @@ struct RunResult3 {
   double initial_energy = 0, final_energy = 0, energy_error = 0;  // J; |E - E0| / E0
   double hourglass_energy = 0, contact_energy = 0;  // J
   std::array<double, 3> momentum0{}, momentum{};  // kg m/s
+  int particles = 0;
+  ConversionCounts converted;
+  // steps whose size each constraint set (StepLimiter order: element, solid contact, particle
+  // contact, SPH): what the run's cost went to
+  std::array<long, 4> steps_limited_by{};
   double wall_s = 0, us_per_element_cycle = 0;
 };
 
@@ -73,6 +82,10 @@ class Simulation3 {
   TimeStepParams time_step_;
   State3 state_;
   std::unique_ptr<PenaltyContact3> contact_;
+  std::unique_ptr<ParticleContact3> particle_contact_;
+  FailureCheck3 failure_check_;
+  FailedElements failed_;
+  bool mirror_x_ = false, mirror_y_ = false;  // symmetry planes the particles turn at
   RunResult3 result_;
   double dt_ = 0, dt_first_ = 0, dt_last_ = 0;
   std::chrono::steady_clock::time_point wall_start_;

@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "state.hpp"
 #include "strength.hpp"
 
 namespace hvi {
@@ -70,20 +71,37 @@ inline void store_deviatoric_state(HexElementStore& e, int i, const DeviatoricSt
   e.temperature[i] = st.temperature;
 }
 
+// Discrete particles made from failed hexahedra (SPEC §1, DES): rigid spheres of the element's
+// mass at its centroid, interacting only through contact (particle_contact_3d.hpp).
+struct ParticleStore3 {
+  std::vector<double> x, y, z, vx, vy, vz, fx, fy, fz;
+  std::vector<double> mass, radius;
+  std::vector<double> energy, temperature;  // carried from the element (J, K)
+  std::vector<int> part, element;
+  std::vector<FailureMode> mode;
+  int size() const { return static_cast<int>(x.size()); }
+};
+
 // The energy terms the loops accumulate (full-body joules; the ledger of energy_ledger.hpp in 3D).
 struct EnergyTally3 {
-  double kinetic = 0;
+  double kinetic = 0;  // nodes and particles
   double internal = 0;  // mean of the internal energies at n and n+1
   double internal_end_of_step = 0;
   double hourglass_work = 0;
-  double contact_work = 0;  // absorbed by the contact forces
+  double contact_work = 0;  // absorbed by the contact forces (solid and particle)
+  double eroded = 0;  // kinetic energy lost by conversion (node shares -> one velocity)
+  double particle_energy = 0;  // internal energy carried by particles
   std::array<double, 3> momentum{};
-  double total() const { return kinetic + internal + hourglass_work + contact_work; }
+  double total() const { return kinetic + internal + particle_energy + hourglass_work + contact_work + eroded; }
 };
 
 struct State3 {
   NodeStore3 nodes;
   HexElementStore elems;
+  ParticleStore3 particles;
+  std::vector<int> node_live_elems;  // live elements around each node
+  std::vector<PartRecord> parts;  // converted mass per failure mode (the impulses stay unused in 3D)
+  ConversionCounts converted;
   double t = 0;
   EnergyTally3 tally;
 };

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "measurements_3d.hpp"
 #include "scene_3d.hpp"
 #include "scene_io.hpp"
 #include "simulation.hpp"
@@ -136,6 +137,7 @@ TEST(Solid3D, TaylorBarQuarterModelMatchesTheAxisymmetricBar) {
   add_quarter_cylinder(s3.mesh, {R, 0.0, L, 4, 40}, 0);
   s3.constraints = {{0, 0.0, kFixX}, {1, 0.0, kFixY}, {2, 0.0, kFixZ}};
   s3.end_time = end;
+  s3.solver.failure = false;  // as the 2D bar
   Simulation3 sim3(s3);
   const RunResult3 r3 = sim3.run();
   ASSERT_TRUE(r3.ok) << r3.error;
@@ -211,6 +213,7 @@ void check_flyer_plate_3d(double impact_speed, double end_us, double depth_min_m
   add_box(scene.mesh, {{0, 0, 0}, {0.5e-3, 0.5e-3, 4e-3}, {2, 2, 32}}, 0);
   add_box(scene.mesh, {{0, 0, -12e-3}, {0.5e-3, 0.5e-3, -0.005e-3}, {2, 2, 96}}, 1);
   scene.end_time = end_us * 1e-6;
+  scene.solver.failure = false;  // the shocked state, not spall, as in 2D
   Simulation3 sim(scene);
   for (auto& c : sim.state().nodes.constraint) c |= kFixX | kFixY;  // confined: uniaxial strain
   for (int n = 0; n < sim.state().nodes.size(); ++n) sim.state().nodes.vx[n] = sim.state().nodes.vy[n] = 0;
@@ -325,4 +328,34 @@ TEST(Solid3D, SphereOnPlateQuarterModelMatchesTheAxisymmetricRun) {
   EXPECT_NEAR(depth3, depth2, 0.05 * depth2);
   EXPECT_NEAR(share3, share2, 0.03 * share2);
   EXPECT_LT(r3.energy_error, 0.01);
+}
+
+// A hypervelocity normal impact with failure and DES particles, as a quarter model against the
+// axisymmetric run on the same cells: Piekutowski's 4-1283 (9.53 mm sphere at 6.72 km/s on a
+// 0.968 mm plate) at 0.5 mm, measured at tau3 = 20.4 us. Issue 15's targets: the residual
+// velocity within 1 percentage point, the hole diameter within 5%.
+TEST(Solid3D, HypervelocityImpactQuarterModelMatchesTheAxisymmetricRun) {
+  Scene scene = load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/piekutowski/4-1283.json",
+                           {"projectile.gap_mm=0.05", "mesh.size_mm=0.5", "time.snapshots_us=[]", "output.hdf5=false"});
+  const RunResult r2 = run(scene);
+  ASSERT_EQ(r2.status, RunStatus::ok) << r2.error;
+  Simulation3 sim3(scene_3d(scene));
+  const RunResult3 r3 = sim3.run();
+  ASSERT_TRUE(r3.ok) << r3.error;
+  const Measurements3 m3 = measure_3d(sim3.state(), 0, 1, {0, 0, scene.parts[0].velocity_z});
+  ASSERT_TRUE(r2.measurements.residual_velocity_pct && r2.measurements.com_velocity_pct &&
+              r2.measurements.hole_diameter_mm && r2.measurements.converted_pct);
+  const double v2 = *r2.measurements.residual_velocity_pct, com2 = *r2.measurements.com_velocity_pct,
+               hole2 = *r2.measurements.hole_diameter_mm, converted2 = *r2.measurements.converted_pct;
+  std::printf(
+      "4-1283 at 0.5 mm: residual velocity %.2f%% (axisymmetric %.2f%%), centre of mass %.2f%% (%.2f%%), hole "
+      "%.2f mm (%.2f mm, %+.1f%%), converted %.1f%% (%.1f%%); 3D %d hexes, %d particles, %ld steps, %.1f s "
+      "(2D %.1f s, %ld steps), energy error %.2e (2D %.2e), %.3f us per element cycle\n",
+      m3.residual_velocity_pct, v2, m3.com_velocity_pct, com2, m3.hole_diameter_mm, hole2,
+      100 * (m3.hole_diameter_mm / hole2 - 1), m3.converted_pct, converted2, sim3.state().elems.size(), r3.particles,
+      r3.steps, r3.wall_s, r2.wall_s, r2.steps, r3.energy_error, r2.energy_error, r3.us_per_element_cycle);
+  std::printf("  3D steps limited by the elements %ld, solid contact %ld, particle contact %ld\n",
+              r3.steps_limited_by[0], r3.steps_limited_by[1], r3.steps_limited_by[2]);
+  EXPECT_NEAR(m3.residual_velocity_pct, v2, 1.0);
+  EXPECT_NEAR(m3.hole_diameter_mm, hole2, 0.05 * hole2);
 }

@@ -1,0 +1,92 @@
+#include "measurements_3d.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace hvi {
+
+Measurements3 measure_3d(const State3& s, int projectile, int target, const std::array<double, 3>& direction,
+                         double axis_x) {
+  // direction: the impact velocity; its length is the impact speed
+  Measurements3 m;
+  const NodeStore3& nodes = s.nodes;
+  const ParticleStore3& P = s.particles;
+  const HexElementStore& elems = s.elems;
+  const double len = std::sqrt(direction[0] * direction[0] + direction[1] * direction[1] + direction[2] * direction[2]);
+  const double d[3] = {direction[0] / len, direction[1] / len, direction[2] / len};
+  struct Piece {
+    double advance, mass, velocity;  // along d
+  };
+  std::vector<Piece> pieces;
+  for (int n = 0; n < nodes.size(); ++n)
+    if (nodes.part[n] == projectile && nodes.mass[n] > 0.0)
+      pieces.push_back({nodes.x[n] * d[0] + nodes.y[n] * d[1] + nodes.z[n] * d[2], nodes.mass[n],
+                        nodes.vx[n] * d[0] + nodes.vy[n] * d[1] + nodes.vz[n] * d[2]});
+  double particle_mass = 0;
+  for (int i = 0; i < P.size(); ++i)
+    if (P.part[i] == projectile) {
+      pieces.push_back({P.x[i] * d[0] + P.y[i] * d[1] + P.z[i] * d[2], P.mass[i],
+                        P.vx[i] * d[0] + P.vy[i] * d[1] + P.vz[i] * d[2]});
+      particle_mass += P.mass[i];
+    }
+  double mass = 0, momentum = 0;
+  for (const Piece& q : pieces) {
+    mass += q.mass;
+    momentum += q.mass * q.velocity;
+  }
+  double initial_mass = 0;
+  for (int e = 0; e < elems.size(); ++e)
+    if (elems.part[e] == projectile) initial_mass += elems.mass[e];
+  const double speed = len;
+  if (mass > 0 && speed > 0) {
+    m.com_velocity_pct = 100.0 * (momentum / mass) / speed;
+    std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.advance > b.advance; });
+    double lead_mass = 0, lead_momentum = 0;
+    for (const Piece& q : pieces) {
+      const double share = std::min(q.mass, 0.5 * mass - lead_mass);
+      if (share <= 0.0) break;
+      lead_mass += share;
+      lead_momentum += share * q.velocity;
+    }
+    m.residual_velocity_pct = 100.0 * (lead_momentum / lead_mass) / speed;
+  }
+  if (initial_mass > 0) m.converted_pct = 100.0 * particle_mass / initial_mass;
+
+  if (target >= 0) {
+    // The plate's body: live elements reached from the held rim through shared nodes.
+    std::vector<std::vector<int>> elems_of(nodes.size());
+    for (int e = 0; e < elems.size(); ++e)
+      if (elems.alive[e] && elems.part[e] == target)
+        for (int n : elems.nodes[e]) elems_of[n].push_back(e);
+    std::vector<char> body(elems.size(), 0), seen(nodes.size(), 0);
+    std::vector<int> stack;
+    for (int n = 0; n < nodes.size(); ++n)
+      if (nodes.part[n] == target && (nodes.constraint[n] & kFixZ) && !elems_of[n].empty()) {
+        seen[n] = 1;
+        stack.push_back(n);
+      }
+    while (!stack.empty()) {
+      const int n = stack.back();
+      stack.pop_back();
+      for (int e : elems_of[n]) {
+        if (body[e]) continue;
+        body[e] = 1;
+        for (int k : elems.nodes[e])
+          if (!seen[k]) {
+            seen[k] = 1;
+            stack.push_back(k);
+          }
+      }
+    }
+    double r_min = std::numeric_limits<double>::max();
+    for (int e = 0; e < elems.size(); ++e)
+      if (body[e])
+        for (int n : elems.nodes[e]) r_min = std::min(r_min, std::hypot(nodes.x[n] - axis_x, nodes.y[n]));
+    if (r_min < std::numeric_limits<double>::max()) m.hole_diameter_mm = 2e3 * r_min;
+  }
+  return m;
+}
+
+}  // namespace hvi

@@ -1,0 +1,316 @@
+#include "particle_contact_3d.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hvi {
+
+namespace {
+std::int64_t corner_key(const std::array<int, 4>& f) {
+  return (static_cast<std::int64_t>(f[0]) << 32) | static_cast<std::uint32_t>(f[2]);
+}
+}  // namespace
+
+double ParticleContact3::spring_force(const Spring* previous, Spring& now, double overlap, double closing,
+                                      double m_reduced, double dt) const {
+  const double k = k_over_m_ * m_reduced;
+  // a new contact grows from its own closing motion over this step, an old one by its overlap's change
+  const double increment =
+      previous ? overlap - previous->overlap : std::min(overlap, std::max(0.0, closing) * dt);
+  now.force = std::max(0.0, (previous ? previous->force : 0.0) + k * increment);
+  now.overlap = overlap;
+  return std::max(0.0, now.force + 2.0 * params_.damping_ratio * std::sqrt(k * m_reduced) * closing);
+}
+
+void ParticleContact3::build_particle_grid(const ParticleStore3& P) {
+  double r_max = 0;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (int i = 0; i < P.size(); ++i) {
+    r_max = std::max(r_max, P.radius[i]);
+    const double x[3] = {P.x[i], P.y[i], P.z[i]};
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], x[k]);
+      hi[k] = std::max(hi[k], x[k]);
+    }
+  }
+  // a cell holds every neighbour within reach: two radii and as much again for the step limit
+  p_cell_ = 4.0 * r_max;
+  long cells = 1;
+  for (int k = 0; k < 3; ++k) {
+    p_lo_[k] = lo[k];
+    p_n_[k] = std::max(1, static_cast<int>((hi[k] - lo[k]) / p_cell_) + 1);
+    cells *= p_n_[k];
+  }
+  while (cells > 8'000'000) {  // a few far strays: coarser cells, never unbounded memory
+    p_cell_ *= 2;
+    cells = 1;
+    for (int k = 0; k < 3; ++k) cells *= (p_n_[k] = p_n_[k] / 2 + 1);
+  }
+  p_start_.assign(static_cast<std::size_t>(cells) + 1, 0);
+  std::vector<std::size_t> cell_of(P.size());
+  for (int i = 0; i < P.size(); ++i) {
+    const double x[3] = {P.x[i], P.y[i], P.z[i]};
+    std::size_t c = 0, stride = 1;
+    for (int k = 0; k < 3; ++k) {
+      c += stride * std::min(p_n_[k] - 1, static_cast<int>((x[k] - p_lo_[k]) / p_cell_));
+      stride *= p_n_[k];
+    }
+    cell_of[i] = c;
+    p_start_[c + 1]++;
+  }
+  for (std::size_t c = 1; c < p_start_.size(); ++c) p_start_[c] += p_start_[c - 1];
+  p_items_.resize(P.size());
+  std::vector<int> fill(p_start_.begin(), p_start_.end() - 1);
+  for (int i = 0; i < P.size(); ++i) p_items_[fill[cell_of[i]]++] = i;
+}
+
+int ParticleContact3::particle_pairs(ParticleStore3& P, double dt) {
+  int touching = 0;
+  for (int i = 0; i < P.size(); ++i) {
+    const double xi[3] = {P.x[i], P.y[i], P.z[i]};
+    int ci[3];
+    for (int k = 0; k < 3; ++k) ci[k] = std::min(p_n_[k] - 1, static_cast<int>((xi[k] - p_lo_[k]) / p_cell_));
+    for (int a = std::max(0, ci[0] - 1); a <= std::min(p_n_[0] - 1, ci[0] + 1); ++a)
+      for (int b = std::max(0, ci[1] - 1); b <= std::min(p_n_[1] - 1, ci[1] + 1); ++b)
+        for (int c = std::max(0, ci[2] - 1); c <= std::min(p_n_[2] - 1, ci[2] + 1); ++c) {
+          const std::size_t cell = a + static_cast<std::size_t>(p_n_[0]) * (b + static_cast<std::size_t>(p_n_[1]) * c);
+          for (int q = p_start_[cell]; q < p_start_[cell + 1]; ++q) {
+            const int j = p_items_[q];
+            if (j <= i) continue;
+            const double d[3] = {P.x[i] - P.x[j], P.y[i] - P.y[j], P.z[i] - P.z[j]};
+            const double dist = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            const double reach = P.radius[i] + P.radius[j];
+            if (!(dist > 0.0) || dist > 2.0 * reach) continue;
+            const double n[3] = {d[0] / dist, d[1] / dist, d[2] / dist};  // from j to i
+            const double u[3] = {P.vx[i] - P.vx[j], P.vy[i] - P.vy[j], P.vz[i] - P.vz[j]};
+            const double closing = -(u[0] * n[0] + u[1] * n[1] + u[2] * n[2]);
+            if (closing > 0)
+              dt_limit_ = std::min(dt_limit_,
+                                   params_.closing_fraction * std::min(P.radius[i], P.radius[j]) / closing);
+            const double overlap = reach - dist;
+            if (overlap <= 0.0) continue;
+            const std::uint64_t key = (static_cast<std::uint64_t>(i) << 32) | static_cast<std::uint32_t>(j);
+            const auto prev = pairs_prev_.find(key);
+            const double m_reduced = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
+            Spring& now = pairs_now_[key];
+            const double fn = spring_force(prev == pairs_prev_.end() ? nullptr : &prev->second, now, overlap, closing,
+                                           m_reduced, dt);
+            // Coulomb friction against the tangential slip, capped so it cannot reverse it in a step
+            double t[3], slip = 0;
+            for (int k = 0; k < 3; ++k) {
+              t[k] = u[k] + closing * n[k];
+              slip += t[k] * t[k];
+            }
+            slip = std::sqrt(slip);
+            const double ft = slip > 0 ? std::min(params_.friction * fn, m_reduced * slip / dt) / slip : 0.0;
+            const double f[3] = {fn * n[0] - ft * t[0], fn * n[1] - ft * t[1], fn * n[2] - ft * t[2]};
+            P.fx[i] += f[0];
+            P.fy[i] += f[1];
+            P.fz[i] += f[2];
+            P.fx[j] -= f[0];
+            P.fy[j] -= f[1];
+            P.fz[j] -= f[2];
+            ++touching;
+          }
+        }
+  }
+  return touching;
+}
+
+void ParticleContact3::build_face_grid(const NodeStore3& nodes, const PenaltyContact3& surfaces, double pad) {
+  f_items_.clear();
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  double total = 0;
+  int count = 0;
+  f_sphere_.resize(surfaces.num_parts());
+  for (int part = 0; part < surfaces.num_parts(); ++part) {
+    f_sphere_[part].clear();
+    for (const auto& face : surfaces.surface(part).faces) {
+      std::array<double, 4> sphere{0, 0, 0, 0};
+      for (int n : face) {
+        sphere[0] += 0.25 * nodes.x[n];
+        sphere[1] += 0.25 * nodes.y[n];
+        sphere[2] += 0.25 * nodes.z[n];
+      }
+      for (int n : face)
+        sphere[3] = std::max(sphere[3], std::hypot(nodes.x[n] - sphere[0], nodes.y[n] - sphere[1], nodes.z[n] - sphere[2]));
+      f_sphere_[part].push_back(sphere);
+      for (int n : face) {
+        const double x[3] = {nodes.x[n], nodes.y[n], nodes.z[n]};
+        for (int k = 0; k < 3; ++k) {
+          lo[k] = std::min(lo[k], x[k]);
+          hi[k] = std::max(hi[k], x[k]);
+        }
+      }
+      total += std::hypot(nodes.x[face[2]] - nodes.x[face[0]], nodes.y[face[2]] - nodes.y[face[0]],
+                          nodes.z[face[2]] - nodes.z[face[0]]);
+      ++count;
+    }
+  }
+  f_start_.assign(1, 0);
+  if (count == 0) return;
+  f_cell_ = std::max(2.0 * total / count, 2.0 * pad);
+  long cells = 1;
+  for (int k = 0; k < 3; ++k) {
+    f_lo_[k] = lo[k] - pad;
+    f_n_[k] = std::max(1, static_cast<int>((hi[k] + pad - f_lo_[k]) / f_cell_) + 1);
+    cells *= f_n_[k];
+  }
+  while (cells > 8'000'000) {
+    f_cell_ *= 2;
+    cells = 1;
+    for (int k = 0; k < 3; ++k) cells *= (f_n_[k] = f_n_[k] / 2 + 1);
+  }
+  auto range = [&](const std::array<int, 4>& face, int c0[3], int c1[3]) {
+    for (int k = 0; k < 3; ++k) {
+      double a = 1e300, b = -1e300;
+      for (int n : face) {
+        const double x = k == 0 ? nodes.x[n] : k == 1 ? nodes.y[n] : nodes.z[n];
+        a = std::min(a, x);
+        b = std::max(b, x);
+      }
+      c0[k] = std::clamp(static_cast<int>((a - pad - f_lo_[k]) / f_cell_), 0, f_n_[k] - 1);
+      c1[k] = std::clamp(static_cast<int>((b + pad - f_lo_[k]) / f_cell_), 0, f_n_[k] - 1);
+    }
+  };
+  auto index = [&](int a, int b, int c) {
+    return a + static_cast<std::size_t>(f_n_[0]) * (b + static_cast<std::size_t>(f_n_[1]) * c);
+  };
+  f_start_.assign(static_cast<std::size_t>(cells) + 1, 0);
+  int c0[3], c1[3];
+  for (int part = 0; part < surfaces.num_parts(); ++part)
+    for (const auto& face : surfaces.surface(part).faces) {
+      range(face, c0, c1);
+      for (int c = c0[2]; c <= c1[2]; ++c)
+        for (int b = c0[1]; b <= c1[1]; ++b)
+          for (int a = c0[0]; a <= c1[0]; ++a) f_start_[index(a, b, c) + 1]++;
+    }
+  for (std::size_t c = 1; c < f_start_.size(); ++c) f_start_[c] += f_start_[c - 1];
+  f_items_.resize(f_start_.back());
+  std::vector<int> fill(f_start_.begin(), f_start_.end() - 1);
+  for (int part = 0; part < surfaces.num_parts(); ++part) {
+    const auto& faces = surfaces.surface(part).faces;
+    for (int f = 0; f < static_cast<int>(faces.size()); ++f) {
+      range(faces[f], c0, c1);
+      for (int c = c0[2]; c <= c1[2]; ++c)
+        for (int b = c0[1]; b <= c1[1]; ++b)
+          for (int a = c0[0]; a <= c1[0]; ++a) f_items_[fill[index(a, b, c)]++] = {part, f};
+    }
+  }
+}
+
+int ParticleContact3::particle_faces(ParticleStore3& P, NodeStore3& nodes, const PenaltyContact3& surfaces,
+                                     double dt) {
+  if (f_start_.size() < 2) return 0;
+  int touching = 0;
+  for (int i = 0; i < P.size(); ++i) {
+    const double p[3] = {P.x[i], P.y[i], P.z[i]};
+    int ci[3];
+    bool outside = false;
+    for (int k = 0; k < 3; ++k) {
+      ci[k] = static_cast<int>((p[k] - f_lo_[k]) / f_cell_);
+      outside = outside || p[k] < f_lo_[k] || ci[k] >= f_n_[k];
+    }
+    if (outside) continue;
+    const std::size_t cell = ci[0] + static_cast<std::size_t>(f_n_[0]) * (ci[1] + static_cast<std::size_t>(f_n_[1]) * ci[2]);
+    const double r = P.radius[i];
+    // Of the faces whose plane the sphere reaches (its centre outside, or behind by less than its
+    // radius), the one it pressed on last step while still among them, else the shallowest.
+    int best_part = -1, best_face = -1;
+    bool kept = false;
+    FaceHit hit;
+    for (int q = f_start_[cell]; q < f_start_[cell + 1]; ++q) {
+      const auto [part, f] = f_items_[q];
+      const auto& sphere = f_sphere_[part][f];
+      const double reach = sphere[3] + 2.0 * r;
+      const double dx = p[0] - sphere[0], dy = p[1] - sphere[1], dz = p[2] - sphere[2];
+      if (dx * dx + dy * dy + dz * dz > reach * reach) continue;
+      const auto& face = surfaces.surface(part).faces[f];
+      const FaceHit h = locate_on_face(nodes, face, p);
+      if (!h.inside || h.gap <= -r || h.gap >= 2.0 * r) continue;
+      double vf[3] = {0, 0, 0};
+      for (int k = 0; k < 4; ++k) {
+        vf[0] += h.w[k] * nodes.vx[face[k]];
+        vf[1] += h.w[k] * nodes.vy[face[k]];
+        vf[2] += h.w[k] * nodes.vz[face[k]];
+      }
+      const double closing =
+          -((P.vx[i] - vf[0]) * h.normal[0] + (P.vy[i] - vf[1]) * h.normal[1] + (P.vz[i] - vf[2]) * h.normal[2]);
+      if (closing > 0) dt_limit_ = std::min(dt_limit_, params_.closing_fraction * r / closing);
+      if (h.gap >= r || kept) continue;
+      const bool is_previous = face_key_prev_[i] == corner_key(face);
+      if (!is_previous && best_face >= 0 && h.gap <= hit.gap) continue;
+      kept = is_previous;
+      best_part = part;
+      best_face = f;
+      hit = h;
+    }
+    if (best_face < 0) continue;
+    const auto& face = surfaces.surface(best_part).faces[best_face];
+    double m_face = 0, vf[3] = {0, 0, 0};
+    for (int k = 0; k < 4; ++k) {
+      m_face += hit.w[k] * nodes.mass[face[k]];
+      vf[0] += hit.w[k] * nodes.vx[face[k]];
+      vf[1] += hit.w[k] * nodes.vy[face[k]];
+      vf[2] += hit.w[k] * nodes.vz[face[k]];
+    }
+    if (!(m_face > 0.0)) continue;
+    const double u[3] = {P.vx[i] - vf[0], P.vy[i] - vf[1], P.vz[i] - vf[2]};
+    const double* n = hit.normal;
+    const double closing = -(u[0] * n[0] + u[1] * n[1] + u[2] * n[2]);
+    const double m_reduced = P.mass[i] * m_face / (P.mass[i] + m_face);
+    const std::int64_t key = corner_key(face);
+    const bool same = face_key_prev_[i] == key;
+    face_key_now_[i] = key;
+    const double fn = spring_force(same ? &face_prev_[i] : nullptr, face_now_[i], r - hit.gap, closing, m_reduced, dt);
+    double t[3], slip = 0;
+    for (int k = 0; k < 3; ++k) {
+      t[k] = u[k] + closing * n[k];
+      slip += t[k] * t[k];
+    }
+    slip = std::sqrt(slip);
+    const double ft = slip > 0 ? std::min(params_.friction * fn, m_reduced * slip / dt) / slip : 0.0;
+    const double f[3] = {fn * n[0] - ft * t[0], fn * n[1] - ft * t[1], fn * n[2] - ft * t[2]};
+    P.fx[i] += f[0];
+    P.fy[i] += f[1];
+    P.fz[i] += f[2];
+    for (int k = 0; k < 4; ++k) {
+      const int m = face[k];
+      nodes.fx[m] -= hit.w[k] * f[0];
+      nodes.fy[m] -= hit.w[k] * f[1];
+      nodes.fz[m] -= hit.w[k] * f[2];
+      nodes.fx_contact[m] -= hit.w[k] * f[0];
+      nodes.fy_contact[m] -= hit.w[k] * f[1];
+      nodes.fz_contact[m] -= hit.w[k] * f[2];
+    }
+    ++touching;
+  }
+  return touching;
+}
+
+int ParticleContact3::apply(ParticleStore3& P, NodeStore3& nodes, const PenaltyContact3& surfaces, double dt,
+                            double dt_stiffness) {
+  dt_limit_ = std::numeric_limits<double>::max();
+  if (P.size() == 0) return 0;  // no particle machinery before anything fails
+  k_over_m_ = params_.penalty_scale / (dt_stiffness * dt_stiffness);
+  pairs_prev_.swap(pairs_now_);
+  pairs_now_.clear();
+  face_key_prev_.swap(face_key_now_);
+  face_prev_.swap(face_now_);
+  face_key_prev_.resize(P.size(), -1);
+  face_prev_.resize(P.size());
+  face_key_now_.assign(P.size(), -1);
+  face_now_.assign(P.size(), Spring{});
+  int touching = 0;
+  if (params_.particle_pairs) {
+    build_particle_grid(P);
+    touching += particle_pairs(P, dt);
+  }
+  double r_max = 0;
+  for (double r : P.radius) r_max = std::max(r_max, r);
+  build_face_grid(nodes, surfaces, 2.0 * r_max);
+  touching += particle_faces(P, nodes, surfaces, dt);
+  return touching;
+}
+
+}  // namespace hvi

@@ -1,0 +1,72 @@
+#pragma once
+// Contact of DES spheres with each other and with the element faces in 3D (issue 15; SPEC §1):
+// a spring-dashpot normal force with Coulomb friction, as particle_contact.hpp in 2D, with
+// k = s m* / dt_k^2 (dt_k the run's first step) and c = 2 zeta sqrt(k m*). The spring is
+// incremental, as the solid contact's: F = max(0, F_prev + k d(delta)), started at a contact's
+// first step from the pair's own closing motion over that step. A particle is born where its
+// element was, touching or overlapping its neighbours; the overlap it is born with then stores
+// no energy and releases none, which the 2D rings need a fitted radius for (its measurements:
+// ~10% of a 6.7 km/s impact's energy released otherwise). Forces are equal and opposite (the
+// face's share to its nodes by their weights): momentum is exact. Neighbours come from uniform
+// bucket grids rebuilt each step.
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <unordered_map>
+#include <vector>
+
+#include "particle_contact.hpp"
+#include "penalty_contact_3d.hpp"
+#include "state_3d.hpp"
+
+namespace hvi {
+
+class ParticleContact3 {
+ public:
+  explicit ParticleContact3(ParticleContactParams params) : params_(params) {}
+
+  // Adds the contact forces to particles.f* and to the touched faces' nodes (their share also in
+  // nodes.f*_contact). dt: the step about to be taken; dt_stiffness sets k. Returns the number of
+  // touching pairs (particle-particle and particle-face).
+  int apply(ParticleStore3& particles, NodeStore3& nodes, const PenaltyContact3& surfaces, double dt,
+            double dt_stiffness);
+
+  // No approaching particle closes more than closing_fraction of its radius on a neighbour or a
+  // face in one step (measured on the pairs found close in the last apply()).
+  double time_step_limit() const { return dt_limit_; }
+
+ private:
+  struct Spring {
+    double force = 0, overlap = 0;
+  };
+  void build_particle_grid(const ParticleStore3& P);
+  void build_face_grid(const NodeStore3& nodes, const PenaltyContact3& surfaces, double pad);
+  int particle_pairs(ParticleStore3& P, double dt);
+  int particle_faces(ParticleStore3& P, NodeStore3& nodes, const PenaltyContact3& surfaces, double dt);
+  // The normal force of a spring now at `overlap`, `closing` its closing speed (> 0 approaching).
+  double spring_force(const Spring* previous, Spring& now, double overlap, double closing, double m_reduced,
+                      double dt) const;
+
+  ParticleContactParams params_;
+  double k_over_m_ = 0;  // s / dt_k^2
+  double dt_limit_ = std::numeric_limits<double>::max();
+  std::unordered_map<std::uint64_t, Spring> pairs_prev_, pairs_now_;  // (i << 32 | j), i < j
+  // per particle: the face it pressed on (its two opposite corners' ids; -1 none) and its spring,
+  // last step and this step (one face at a time, as a node in the solid contact)
+  std::vector<std::int64_t> face_key_prev_, face_key_now_;
+  std::vector<Spring> face_prev_, face_now_;
+  // particle grid
+  double p_cell_ = 0, p_lo_[3] = {};
+  int p_n_[3] = {};
+  std::vector<int> p_start_, p_items_;
+  // face grid over every part's faces: (part, face) pairs
+  double f_cell_ = 0, f_lo_[3] = {};
+  int f_n_[3] = {};
+  std::vector<int> f_start_;
+  std::vector<std::array<int, 2>> f_items_;
+  // per part and face: its centroid and the largest distance from it to a corner, so that a
+  // sphere out of a face's reach is passed over before the face's four triangles are looked at
+  std::vector<std::vector<std::array<double, 4>>> f_sphere_;
+};
+
+}  // namespace hvi
