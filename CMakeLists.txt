@@ -48,7 +48,10 @@ add_custom_command(
   VERBATIM)
 add_library(hvi_solver STATIC ${HVI_SOLVER_SOURCES} ${HVI_FINGERPRINT_HEADER})
 target_include_directories(hvi_solver PUBLIC ${CMAKE_SOURCE_DIR}/solver PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(hvi_solver PUBLIC hvi_common Eigen3::Eigen nlohmann_json::nlohmann_json hdf5::hdf5 Threads::Threads)
+# OpenMP (GCC's libgomp) threads the element and node loops (issue 15; State::threads).
+find_package(OpenMP REQUIRED)
+target_link_libraries(hvi_solver PUBLIC hvi_common Eigen3::Eigen nlohmann_json::nlohmann_json hdf5::hdf5 Threads::Threads
+                                        OpenMP::OpenMP_CXX)
 target_compile_definitions(hvi_solver PUBLIC HVI_VERSION="${PROJECT_VERSION}")
 
 # The campaign library: empirical ballistic limit equations, the critical-diameter search, and the

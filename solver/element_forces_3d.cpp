@@ -10,8 +10,14 @@ void calc_forces_for_hexes(State3& s, const HourglassParams& hourglass) {
   HexElementStore& elems = s.elems;
   NodeStore3& nodes = s.nodes;
   const int ne = elems.size();
+  double* slots = s.slot_force.data();
+#pragma omp parallel for schedule(static) num_threads(s.threads) if (s.threads > 1)
   for (int e = 0; e < ne; ++e) {
-    if (!elems.alive[e]) continue;
+    double* out = slots + 48 * static_cast<std::size_t>(e);
+    if (!elems.alive[e]) {
+      for (int k = 0; k < 48; ++k) out[k] = 0.0;
+      continue;
+    }
     const auto& nd = elems.nodes[e];
     double x[8], y[8], z[8], vx[8], vy[8], vz[8];
     for (int i = 0; i < 8; ++i) {
@@ -50,15 +56,28 @@ void calc_forces_for_hexes(State3& s, const HourglassParams& hourglass) {
         h_y -= chg * gamma[a][i] * qy[a];
         h_z -= chg * gamma[a][i] * qz[a];
       }
-      const int n = nd[i];
-      nodes.fx[n] += f_x + h_x;
-      nodes.fy[n] += f_y + h_y;
-      nodes.fz[n] += f_z + h_z;
-      nodes.fx_hourglass[n] += h_x;
-      nodes.fy_hourglass[n] += h_y;
-      nodes.fz_hourglass[n] += h_z;
+      double* o = out + 6 * i;
+      o[0] = f_x + h_x;
+      o[1] = f_y + h_y;
+      o[2] = f_z + h_z;
+      o[3] = h_x;
+      o[4] = h_y;
+      o[5] = h_z;
     }
   }
+  // Each node sums its slots in ascending element order (state_3d.hpp).
+  const int nn = nodes.size();
+#pragma omp parallel for schedule(static) num_threads(s.threads) if (s.threads > 1)
+  for (int n = 0; n < nn; ++n)
+    for (int k = s.node_slot_offset[n]; k < s.node_slot_offset[n + 1]; ++k) {
+      const double* f = slots + 6 * static_cast<std::size_t>(s.node_slots[k]);
+      nodes.fx[n] += f[0];
+      nodes.fy[n] += f[1];
+      nodes.fz[n] += f[2];
+      nodes.fx_hourglass[n] += f[3];
+      nodes.fy_hourglass[n] += f[4];
+      nodes.fz_hourglass[n] += f[5];
+    }
 }
 
 }  // namespace hvi

@@ -1,7 +1,10 @@
 #include "element_update_3d.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "failure.hpp"
 #include "hexahedron.hpp"
@@ -24,9 +27,29 @@ void gather(const NodeStore3& nodes, const std::array<int, 8>& nd, double x[8], 
 ElementUpdate update_hexes(State3& s, const ElementUpdateParams& params, double dt, FailedElements& failed) {
   const NodeStore3& nodes = s.nodes;
   HexElementStore& elems = s.elems;
-  double dt_min = std::numeric_limits<double>::max();
-  double internal = 0;
-  for (int e = 0; e < elems.size(); ++e) {
+  const int ne = elems.size();
+  // Per element: the energy it adds to the tally and its stable step; a listed element's cause.
+  // Reduced below in element order, so the sums and the conversion list are those of a serial loop.
+  s.element_energy.assign(ne, 0.0);
+  s.element_dt.assign(ne, std::numeric_limits<double>::max());
+  std::vector<std::int8_t> cause(ne, -1);  // ConversionCause of a listed element
+  std::vector<std::uint8_t> counted(ne, 0);  // adds its energy to the tally
+  int error_element = ne;
+  std::string error;
+  auto stop = [&](int e, std::string why) {
+#pragma omp critical(hvi_hex_update_error)
+    if (e < error_element) {
+      error_element = e;
+      error = std::move(why);
+    }
+  };
+  auto list = [&](int e, ConversionCause why, double energy) {
+    cause[e] = static_cast<std::int8_t>(why);
+    counted[e] = 1;
+    s.element_energy[e] = energy;
+  };
+#pragma omp parallel for schedule(static) num_threads(s.threads) if (s.threads > 1)
+  for (int e = 0; e < ne; ++e) {
     if (!elems.alive[e]) continue;
     const auto& nd = elems.nodes[e];
     const PartModel& model = params.models[elems.part[e]];
@@ -45,26 +68,27 @@ ElementUpdate update_hexes(State3& s, const ElementUpdateParams& params, double 
     const bool failure = params.failure;
     if (!(gn.volume > 0.0) || !hex_corners_positive(x, y, z)) {
       if (failure) {  // leaves the mesh as a particle with the state it had, as in 2D
-        failed.add(e, FailureMode::none, ConversionCause::folded);
-        internal += elems.energy[e];
+        list(e, ConversionCause::folded, elems.energy[e]);
         continue;
       }
-      return {0.0, "element " + std::to_string(e) + " of part '" + params.part_names[elems.part[e]] +
-                       "' inverted (a corner folded)"};
+      stop(e, "element " + std::to_string(e) + " of part '" + params.part_names[elems.part[e]] +
+                  "' inverted (a corner folded)");
+      continue;
     }
     const RateOfDeformation3 d = hex_rate_of_deformation(gh, vx, vy, vz);
     if (failure && -d.trace * dt > kCrushPerStep) {
-      failed.add(e, FailureMode::none, ConversionCause::crushed);
-      internal += elems.energy[e];
+      list(e, ConversionCause::crushed, elems.energy[e]);
       continue;
     }
     const double v_old = elems.volume[e], v_new = gn.volume, v0 = elems.volume0[e];
     const double dv = v_new - v_old;
     const double rho = elems.mass[e] / v_new;
     const double mu = v0 / v_new - 1.0;
-    if (mu > model.eos.max_compression())
-      return {0.0, "element " + std::to_string(e) + " compressed beyond the equation of state's range" +
-                       printf_string(" (mu = %.3f)", mu)};
+    if (mu > model.eos.max_compression()) {
+      stop(e, "element " + std::to_string(e) + " compressed beyond the equation of state's range" +
+                  printf_string(" (mu = %.3f)", mu));
+      continue;
+    }
     const double length = hex_length(x, y, z, gn.volume);
     const double q = bulk_viscosity(params.viscosity, rho, length, elems.sound_speed[e], d.trace);
     const double q_work = 0.5 * (elems.viscosity[e] + q);  // the compatible viscous work, as in 2D
@@ -72,14 +96,17 @@ ElementUpdate update_hexes(State3& s, const ElementUpdateParams& params, double 
     const MaterialPointUpdate mp =
         update_material_point(model, st, d, dt, rho, mu, elems.energy[e], elems.pressure[e], q_work, dv, gh.volume, v0);
     const PressureUpdate& pu = mp.eos;
-    if (!std::isfinite(pu.pressure) || !std::isfinite(st.s_xx) || !std::isfinite(st.s_xy))
-      return {0.0, "non-finite stress in element " + std::to_string(e)};
+    if (!std::isfinite(pu.pressure) || !std::isfinite(st.s_xx) || !std::isfinite(st.s_xy)) {
+      stop(e, "non-finite stress in element " + std::to_string(e));
+      continue;
+    }
     store_deviatoric_state(elems, e, st);
     elems.pressure[e] = pu.pressure;
     elems.energy[e] = pu.energy;
     elems.viscosity[e] = q;
     elems.volume[e] = v_new;
-    internal += pu.energy;
+    counted[e] = 1;
+    s.element_energy[e] = pu.energy;
     if (failure) {  // the step's Cockcroft–Latham damage (failure.hpp); the criteria read it after the update
       const double dp = mp.plastic_strain_increment;
       if (dp > 0.0 && model.cockcroft_latham_wc > 0.0) {
@@ -92,18 +119,27 @@ ElementUpdate update_hexes(State3& s, const ElementUpdateParams& params, double 
     const double c = sound_speed(model, k, rho);
     if (!(c > 0.0 && std::isfinite(c))) {
       if (failure) {
-        failed.add(e, FailureMode::none, ConversionCause::no_sound_speed);
+        list(e, ConversionCause::no_sound_speed, pu.energy);
         continue;
       }
-      return {0.0, "element " + std::to_string(e) + " has no real sound speed" + printf_string(" (mu = %.3f)", mu)};
+      stop(e, "element " + std::to_string(e) + " has no real sound speed" + printf_string(" (mu = %.3f)", mu));
+      continue;
     }
     elems.sound_speed[e] = c;
     const double dt_e = element_time_step(params.viscosity, length, c, d.trace);
     if (failure && dt_e < params.erosion_dt) {
-      failed.add(e, FailureMode::none, ConversionCause::small_step);
+      list(e, ConversionCause::small_step, pu.energy);
       continue;
     }
-    dt_min = std::min(dt_min, dt_e);
+    s.element_dt[e] = dt_e;
+  }
+  if (error_element < ne) return {0.0, error};
+  double dt_min = std::numeric_limits<double>::max();
+  double internal = 0;
+  for (int e = 0; e < ne; ++e) {
+    if (counted[e]) internal += s.element_energy[e];
+    if (cause[e] >= 0) failed.add(e, FailureMode::none, static_cast<ConversionCause>(cause[e]));
+    dt_min = std::min(dt_min, s.element_dt[e]);
   }
   s.tally.internal = 0.5 * (s.tally.internal_end_of_step + internal);
   s.tally.internal_end_of_step = internal;

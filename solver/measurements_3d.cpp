@@ -27,8 +27,8 @@ Measurements3 measure_3d(const State3& s, int projectile, int target, const std:
   double particle_mass = 0;
   for (int i = 0; i < P.size(); ++i)
     if (P.part[i] == projectile) {
-      pieces.push_back({P.x[i] * d[0] + P.y[i] * d[1] + P.z[i] * d[2], P.mass[i],
-                        P.vx[i] * d[0] + P.vy[i] * d[1] + P.vz[i] * d[2]});
+      pieces.push_back(
+          {P.x[i] * d[0] + P.y[i] * d[1] + P.z[i] * d[2], P.mass[i], P.vx[i] * d[0] + P.vy[i] * d[1] + P.vz[i] * d[2]});
       particle_mass += P.mass[i];
     }
   double mass = 0, momentum = 0;

@@ -15,8 +15,7 @@ double ParticleContact3::spring_force(const Spring* previous, Spring& now, doubl
                                       double m_reduced, double dt) const {
   const double k = k_over_m_ * m_reduced;
   // a new contact grows from its own closing motion over this step, an old one by its overlap's change
-  const double increment =
-      previous ? overlap - previous->overlap : std::min(overlap, std::max(0.0, closing) * dt);
+  const double increment = previous ? overlap - previous->overlap : std::min(overlap, std::max(0.0, closing) * dt);
   now.force = std::max(0.0, (previous ? previous->force : 0.0) + k * increment);
   now.overlap = overlap;
   return std::max(0.0, now.force + 2.0 * params_.damping_ratio * std::sqrt(k * m_reduced) * closing);
@@ -85,16 +84,15 @@ int ParticleContact3::particle_pairs(ParticleStore3& P, double dt) {
             const double u[3] = {P.vx[i] - P.vx[j], P.vy[i] - P.vy[j], P.vz[i] - P.vz[j]};
             const double closing = -(u[0] * n[0] + u[1] * n[1] + u[2] * n[2]);
             if (closing > 0)
-              dt_limit_ = std::min(dt_limit_,
-                                   params_.closing_fraction * std::min(P.radius[i], P.radius[j]) / closing);
+              dt_limit_ = std::min(dt_limit_, params_.closing_fraction * std::min(P.radius[i], P.radius[j]) / closing);
             const double overlap = reach - dist;
             if (overlap <= 0.0) continue;
             const std::uint64_t key = (static_cast<std::uint64_t>(i) << 32) | static_cast<std::uint32_t>(j);
             const auto prev = pairs_prev_.find(key);
             const double m_reduced = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
             Spring& now = pairs_now_[key];
-            const double fn = spring_force(prev == pairs_prev_.end() ? nullptr : &prev->second, now, overlap, closing,
-                                           m_reduced, dt);
+            const double fn =
+                spring_force(prev == pairs_prev_.end() ? nullptr : &prev->second, now, overlap, closing, m_reduced, dt);
             // Coulomb friction against the tangential slip, capped so it cannot reverse it in a step
             double t[3], slip = 0;
             for (int k = 0; k < 3; ++k) {
@@ -133,7 +131,8 @@ void ParticleContact3::build_face_grid(const NodeStore3& nodes, const PenaltyCon
         sphere[2] += 0.25 * nodes.z[n];
       }
       for (int n : face)
-        sphere[3] = std::max(sphere[3], std::hypot(nodes.x[n] - sphere[0], nodes.y[n] - sphere[1], nodes.z[n] - sphere[2]));
+        sphere[3] =
+            std::max(sphere[3], std::hypot(nodes.x[n] - sphere[0], nodes.y[n] - sphere[1], nodes.z[n] - sphere[2]));
       f_sphere_[part].push_back(sphere);
       for (int n : face) {
         const double x[3] = {nodes.x[n], nodes.y[n], nodes.z[n]};
@@ -199,8 +198,7 @@ void ParticleContact3::build_face_grid(const NodeStore3& nodes, const PenaltyCon
   }
 }
 
-int ParticleContact3::particle_faces(ParticleStore3& P, NodeStore3& nodes, const PenaltyContact3& surfaces,
-                                     double dt) {
+int ParticleContact3::particle_faces(ParticleStore3& P, NodeStore3& nodes, const PenaltyContact3& surfaces, double dt) {
   if (f_start_.size() < 2) return 0;
   int touching = 0;
   for (int i = 0; i < P.size(); ++i) {
@@ -212,7 +210,8 @@ int ParticleContact3::particle_faces(ParticleStore3& P, NodeStore3& nodes, const
       outside = outside || p[k] < f_lo_[k] || ci[k] >= f_n_[k];
     }
     if (outside) continue;
-    const std::size_t cell = ci[0] + static_cast<std::size_t>(f_n_[0]) * (ci[1] + static_cast<std::size_t>(f_n_[1]) * ci[2]);
+    const std::size_t cell =
+        ci[0] + static_cast<std::size_t>(f_n_[0]) * (ci[1] + static_cast<std::size_t>(f_n_[1]) * ci[2]);
     const double r = P.radius[i];
     // Of the faces whose plane the sphere reaches (its centre outside, or behind by less than its
     // radius), the one it pressed on last step while still among them, else the shallowest.

@@ -72,12 +72,20 @@ State3 initial_state_3d(const Scene3& scene, const std::vector<PartModel>& model
   for (int e = 0; e < ne; ++e)
     for (int n : elems.nodes[e]) s.node_live_elems[n]++;
   s.parts.assign(scene.parts.size(), PartRecord{});
+  // Each node's force slots, in ascending element order (state_3d.hpp).
+  s.node_slot_offset.assign(nn + 1, 0);
+  for (int n = 0; n < nn; ++n) s.node_slot_offset[n + 1] = s.node_slot_offset[n] + s.node_live_elems[n];
+  s.node_slots.resize(s.node_slot_offset[nn]);
+  std::vector<int> fill(s.node_slot_offset.begin(), s.node_slot_offset.end() - 1);
+  for (int e = 0; e < ne; ++e)
+    for (int i = 0; i < 8; ++i) s.node_slots[fill[elems.nodes[e][i]]++] = 8 * e + i;
+  s.slot_force.assign(48 * static_cast<std::size_t>(ne), 0.0);
   return s;
 }
 
 }  // namespace
 
-Simulation3::Simulation3(const Scene3& scene)
+Simulation3::Simulation3(const Scene3& scene, int threads)
     : scene_(scene),
       hourglass_{scene.solver.hourglass_coefficient},
       time_step_{scene.solver.cfl_safety, scene.solver.dt_collapse_ratio} {
@@ -87,6 +95,7 @@ Simulation3::Simulation3(const Scene3& scene)
   params_.viscosity.linear = scene.solver.bulk_viscosity_linear;
   params_.failure = scene.solver.failure;
   state_ = initial_state_3d(scene_, params_.models);
+  state_.threads = std::max(1, threads);
   contact_ = std::make_unique<PenaltyContact3>(state_.nodes, state_.elems, static_cast<int>(scene.parts.size()),
                                                scene.solver.contact_penalty, scene.solver.contact_damping,
                                                scene.solver.contact_closing_fraction);

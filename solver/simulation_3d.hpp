@@ -66,7 +66,8 @@ struct RunResult3 {
 
 class Simulation3 {
  public:
-  explicit Simulation3(const Scene3& scene);
+  // threads: workers of the element loops (the run is the same for every count; State3::threads)
+  explicit Simulation3(const Scene3& scene, int threads = 1);
   void begin();
   bool step();  // false once the run has ended (end time or an error)
   RunResult3 finish();

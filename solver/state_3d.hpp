@@ -96,6 +96,13 @@ struct EnergyTally3 {
 };
 
 struct State3 {
+  // Worker threads of the element loops (Simulation3's argument). Each element writes its nodal
+  // forces to its own slots and each node sums its slots in ascending element order; the update's
+  // sums are reduced in element order too: a run is the same, to the bit, for every thread count.
+  int threads = 1;
+  std::vector<int> node_slot_offset, node_slots;  // CSR: the slots (element * 8 + corner) at each node
+  std::vector<double> slot_force;  // per slot: f, then its hourglass share (6 doubles)
+  std::vector<double> element_energy, element_dt;  // per element, this step's (update_hexes)
   NodeStore3 nodes;
   HexElementStore elems;
   ParticleStore3 particles;

@@ -359,3 +359,26 @@ TEST(Solid3D, HypervelocityImpactQuarterModelMatchesTheAxisymmetricRun) {
   EXPECT_NEAR(m3.residual_velocity_pct, v2, 1.0);
   EXPECT_NEAR(m3.hole_diameter_mm, hole2, 0.05 * hole2);
 }
+
+// The element loops on two threads give the same run, to the bit, as on one (every sum is reduced
+// in element order: state_3d.hpp); the figures printed are the speed-up on this machine.
+TEST(Solid3D, TwoThreadsGiveTheSameRunToTheBit) {
+  Scene scene = load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/sphere_on_plate.json",
+                           {"projectile.diameter_mm=3", "projectile.velocity_km_s=0.3", "target.radius_mm=8",
+                            "time.end_us=1.5", "time.snapshots_us=[]", "output.hdf5=false", "solver.failure=false"});
+  const Scene3 s3 = scene_3d(scene);
+  Simulation3 one(s3, 1), two(s3, 2);
+  const RunResult3 r1 = one.run(), r2 = two.run();
+  ASSERT_TRUE(r1.ok && r2.ok);
+  std::printf(
+      "3D sphere on plate, %d hexes, %ld steps: 1 thread %.2f s (%.3f us per element cycle), 2 threads %.2f s: "
+      "speed-up %.2f\n",
+      one.state().elems.size(), r1.steps, r1.wall_s, r1.us_per_element_cycle, r2.wall_s, r1.wall_s / r2.wall_s);
+  EXPECT_EQ(r1.steps, r2.steps);
+  EXPECT_EQ(r1.final_energy, r2.final_energy);
+  const NodeStore3& a = one.state().nodes;
+  const NodeStore3& b = two.state().nodes;
+  int differ = 0;
+  for (int n = 0; n < a.size(); ++n) differ += a.x[n] != b.x[n] || a.y[n] != b.y[n] || a.z[n] != b.z[n];
+  EXPECT_EQ(differ, 0);
+}
