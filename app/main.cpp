@@ -28,6 +28,7 @@ constexpr int exit_ok = 0, exit_run_error = 1, exit_bad_input = 2;
 
 const char* const usage =
     "usage: hvi run SCENE.json [--set key.path=value ...] [--out DIR] [--json] [--estimate] [--force]\n"
+    "               [--threads N]\n"
     "       hvi campaign CAMPAIGN.json [--db FILE] [--jobs N] [--set key.path=value ...] [--out DIR]\n"
     "                    [--mesh-check] [--force] [--estimate]\n"
     "       hvi ble [--db FILE] [--campaign ID] [--json] [--svg FILE]\n"
@@ -45,7 +46,9 @@ const char* const usage =
     "the result as one JSON object on stdout. Before anything is written the run's cost is estimated\n"
     "from the scene (elements, a bound on particles, steps, memory: docs/scene-format.md, \"Cost\");\n"
     "--estimate prints it as JSON and exits, and a run whose memory estimate exceeds this machine's\n"
-    "memory is refused unless --force. Exit status: 0 ok, 1 run error, 2 bad input.\n";
+    "memory is refused unless --force. A scene with \"formulation\": \"3d\" (or an oblique projectile)\n"
+    "runs in 3D; --threads N runs its element loops on N threads (the same result for every N).\n"
+    "Exit status: 0 ok, 1 run error, 2 bad input.\n";
 
 struct RunArgs {
   std::string scene_path;
@@ -54,6 +57,7 @@ struct RunArgs {
   bool json = false;
   bool estimate = false;  // print the cost estimate and stop
   bool force = false;  // run even when the memory estimate exceeds the machine's
+  int threads = 1;  // the 3D formulation's element loops (RunOptions::threads)
 };
 
 // Throws ConfigError for an unknown option or a missing value: bad input, exit 2.
@@ -66,6 +70,7 @@ RunArgs parse_run_args(const std::vector<std::string>& args) {
     else if (o.is_flag("--json")) parsed.json = true;
     else if (o.is_flag("--estimate")) parsed.estimate = true;
     else if (o.is_flag("--force")) parsed.force = true;
+    else if (o.is("--threads")) parsed.threads = o.positive_int(256);
     else if (o.is_option()) o.unknown();
     else if (parsed.scene_path.empty()) parsed.scene_path = o.arg();
     else throw hvi::ConfigError(o.arg(), "unexpected argument (one scene file per run)");
@@ -154,7 +159,9 @@ int run_and_report(const RunArgs& parsed, const hvi::Scene& scene, const nlohman
   hvi::write_atomically(out_dir / "scene.json", resolved.dump(2) + "\n");
 
   hvi::RunOptions options;
-  if (scene.output.hdf5 || scene.output.pictures) options.output_dir = out_dir.string();
+  options.threads = parsed.threads;
+  if ((scene.output.hdf5 || scene.output.pictures) && scene.formulation == hvi::Formulation::axisymmetric)
+    options.output_dir = out_dir.string();
   auto last_report = std::chrono::steady_clock::now();
   options.progress = [&last_report](double t, double end) {
     const auto now = std::chrono::steady_clock::now();

@@ -157,7 +157,10 @@ void add_plate_3d(Mesh3& mesh, int part, double thickness, double radius, double
   while (n + 1 < static_cast<int>(rn.size()) - 1 &&
          std::abs((rn[n + 1] - rn[n]) - (rn[1] - rn[0])) <= 1e-9 * (rn[1] - rn[0]) && rn[n + 1] <= fine_radius)
     ++n;
-  // at least one ring layer: the inner square stops one cell short when the plate is uniform
+  // The square's corner, at sqrt(2) times its side, must stay well inside the rim (at most
+  // 0.85 R): a fine zone reaching near the rim leaves its outer cells to the ring. And at least one
+  // ring layer.
+  while (n > 1 && rn[n] > 0.6 * radius) --n;
   if (n >= static_cast<int>(rn.size()) - 1) n = static_cast<int>(rn.size()) - 2;
   if (n < 1) throw std::invalid_argument("plate: too few cells across its radius for the 3D mesh");
   const double a = rn[n];

@@ -116,8 +116,14 @@ struct OutputSpec {
   bool pictures = true;  // SVG section views at each snapshot time
 };
 
+// The formulation a scene runs in (SPEC §1): the axisymmetric fast path, or 3D hexahedra for a
+// scene that is not axisymmetric (issue 15; scene "formulation", "auto" picks 3D for an oblique
+// projectile).
+enum class Formulation { axisymmetric, three_d };
+
 struct Scene {
   std::string name;
+  Formulation formulation = Formulation::axisymmetric;
   std::string source_path;  // file it came from, for messages
   std::vector<PartSpec> parts;
   double projectile_gap = 0.05e-3;  // initial distance between projectile and target front face

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <numbers>
 
 #include "material_io.hpp"
 
@@ -102,6 +103,8 @@ PartSpec read_projectile(ObjectReader r, double& gap) {
   read_part_physics(r, p);
   p.diameter = r.number("diameter_mm", gt_le(0, 100)) * mm;
   p.velocity_z = -r.number("velocity_km_s", gt_le(0, 30)) * km_s;
+  // degrees from the plate normal, in the x-z plane (3D only; SPEC §3)
+  p.obliquity = r.number("obliquity_deg", 0.0, ge_le(0, 80)) * std::numbers::pi / 180.0;
   gap = r.number("gap_mm", gap / mm, gt_le(0, 100)) * mm;
   p.center_z = gap + 0.5 * p.diameter;
   r.finish();
@@ -294,8 +297,7 @@ Scene scene_from_json(const json& root, const std::string& default_name) {
   require_plain_name(scene.name, "name", "a scene name (it names the output directory)");
   r.string("description", "");  // for people; the solver ignores it
 
-  const std::string formulation = r.choice("formulation", "axisymmetric", {"axisymmetric", "3d"});
-  if (formulation == "3d") throw ConfigError("formulation", "\"3d\" is not yet supported (use \"axisymmetric\")");
+  const std::string formulation = r.choice("formulation", "auto", {"auto", "axisymmetric", "3d"});
 
   const bool has_projectile = r.has("projectile");
   const bool has_bumper = r.has("bumper"), has_rear_wall = r.has("rear_wall");
@@ -326,11 +328,28 @@ Scene scene_from_json(const json& root, const std::string& default_name) {
   }
   if (scene.parts.empty())
     throw ConfigError("(top level)", "a scene needs at least one part: projectile, target or blocks");
+  // SPEC §1: axisymmetric whenever the scene is (a normal impact), 3D otherwise, or as asked.
+  const bool oblique = has_projectile && scene.parts.front().obliquity != 0.0;
+  scene.formulation =
+      formulation == "3d" || (formulation == "auto" && oblique) ? Formulation::three_d : Formulation::axisymmetric;
+  if (oblique && scene.formulation == Formulation::axisymmetric)
+    throw ConfigError("projectile.obliquity_deg",
+                      "an oblique impact is not axisymmetric: it needs \"formulation\": "
+                      "\"3d\" (or \"auto\")");
+  if (scene.formulation == Formulation::three_d)
+    for (std::size_t i = 0; i < scene.parts.size(); ++i)
+      if (scene.parts[i].shape == Shape::block)
+        throw ConfigError("formulation", "\"3d\" meshes spheres and plates; part '" + scene.parts[i].name +
+                                             "' is a block (blocks are axisymmetric only)");
 
   scene.mesh = read_mesh(r.section("mesh"));
   scene.solver = read_solver(r.section("solver"));
   const bool can_impact = has_projectile && has_target;
-  const double run_start_us = can_impact ? -scene.projectile_gap / std::abs(scene.parts.front().velocity_z) / us : 0.0;
+  // the sphere closes the gap along the plate normal at its normal speed
+  const double run_start_us =
+      can_impact ? -scene.projectile_gap /
+                       (std::abs(scene.parts.front().velocity_z) * std::cos(scene.parts.front().obliquity)) / us
+                 : 0.0;
   scene.time = read_time(r.section("time"), can_impact, run_start_us);
 
   // Outcome classification (SPEC §5): on for shields (a rear wall) unless switched off; a

@@ -9,6 +9,7 @@
 #include "measurements.hpp"
 #include "nodal_update.hpp"
 #include "printf_string.hpp"
+#include "run_3d.hpp"
 
 namespace hvi {
 
@@ -227,6 +228,7 @@ RunResult Simulation::run() {
 
 RunResult run(const Scene& scene, const RunOptions& options) {
   try {
+    if (scene.formulation == Formulation::three_d) return run_3d(scene, options);
     Simulation sim(scene, options);
     return sim.run();
   } catch (const std::exception& ex) {

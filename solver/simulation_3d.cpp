@@ -175,6 +175,7 @@ bool Simulation3::step() {
 RunResult3 Simulation3::finish() {
   const State3& s = state_;
   result_.time = s.t;
+  result_.final_dt = dt_;
   result_.final_energy = s.tally.total();
   result_.hourglass_energy = s.tally.hourglass_work;
   result_.contact_energy = s.tally.contact_work;

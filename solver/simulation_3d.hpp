@@ -52,7 +52,7 @@ struct RunResult3 {
   bool ok = true;
   std::string error;
   long steps = 0;
-  double time = 0, dt_first = 0, min_dt = 0;
+  double time = 0, dt_first = 0, min_dt = 0, final_dt = 0;
   double initial_energy = 0, final_energy = 0, energy_error = 0;  // J; |E - E0| / E0
   double hourglass_energy = 0, contact_energy = 0;  // J
   std::array<double, 3> momentum0{}, momentum{};  // kg m/s

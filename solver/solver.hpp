@@ -15,6 +15,9 @@ struct RunOptions {
   // Asked every cycle; once it returns true the run stops with status "error", stop_reason
   // "cancelled" (a cancelled run is never a result, so callers do not store it).
   std::function<bool()> cancelled;
+  // Worker threads of the 3D formulation's element loops (issue 15; the run is the same, to the
+  // bit, for every count: state_3d.hpp). The axisymmetric path runs on one.
+  int threads = 1;
 };
 
 // Runs one scene to its end (or until it stops with status "error"). Never throws a std::exception:

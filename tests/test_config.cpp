@@ -2,9 +2,11 @@
 // input is refused with the field named, --set edits the raw JSON, and the CLI exits 2 on bad input
 // without writing anything.
 #include <gtest/gtest.h>
+
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <numbers>
 
 #include <algorithm>
 #include <chrono>
@@ -300,9 +302,28 @@ TEST(ConfigScene, ClassifyThresholdsArePhysical) {
                        "replaced by classify.min_spall_mass_mg");
 }
 
+// SPEC §1: axisymmetric whenever the scene is, 3D otherwise: "auto" runs an oblique projectile in
+// 3D, with its angle in radians.
+TEST(ConfigScene, ObliqueProjectileRunsIn3D) {
+  json j = json::parse(std::ifstream(default_scene));
+  j["formulation"] = "auto";
+  EXPECT_EQ(hvi::scene_from_json(j, "x").formulation, hvi::Formulation::axisymmetric);
+  j["projectile"]["obliquity_deg"] = 45;
+  const hvi::Scene s = hvi::scene_from_json(j, "x");
+  EXPECT_EQ(s.formulation, hvi::Formulation::three_d);
+  EXPECT_NEAR(s.parts.front().obliquity, std::numbers::pi / 4, 1e-15);
+}
+
 TEST(ConfigScene, StructuralRulesEnforced) {
   expect_scene_refused([](json& s) { s.erase("target"); }, "time.relative_to", "needs both a projectile and a target");
-  expect_scene_refused([](json& s) { s["formulation"] = "3d"; }, "formulation", "not yet supported");
+  expect_scene_refused(
+      [](json& s) {
+        s["formulation"] = "axisymmetric";
+        s["projectile"]["obliquity_deg"] = 45;
+      },
+      "projectile.obliquity_deg", "not axisymmetric");
+  expect_scene_refused([](json& s) { s["projectile"]["obliquity_deg"] = 85; }, "projectile.obliquity_deg", "");
+  expect_scene_refused([](json& s) { s["formulation"] = "2d"; }, "formulation", "");
   expect_scene_refused([](json& s) { s["target"].erase("thickness_mm"); }, "target.thickness_mm", "is required");
   expect_scene_refused(
       [](json& s) {

@@ -286,6 +286,13 @@ TEST(HexMesher, GradedPlateFollowsTheAxisymmetricNodes) {
   EXPECT_EQ(bad_h, 0);
   EXPECT_NEAR(vq, exact, 2e-3 * exact);
   EXPECT_NEAR(vh, 2 * vq, 1e-12 * vh);
+  // a fine zone reaching near the rim (the square's corner would lie outside it) still meshes
+  Mesh3 narrow;
+  add_plate_3d(narrow, 0, t, 4e-3, 0.0, spec, 3.5e-3, Symmetry3::half);
+  int bad_n;
+  const double vn = mesh_volume(narrow, bad_n);
+  EXPECT_EQ(bad_n, 0);
+  EXPECT_NEAR(vn, std::numbers::pi * 16e-6 * t / 2, 2e-3 * vn);
   const std::vector<double> rn = plate_radial_nodes(R, spec.size, fine, spec.growth, spec.max_size);
   std::vector<double> on_axis;
   for (int n = 0; n < quarter.num_nodes(); ++n)

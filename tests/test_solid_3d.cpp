@@ -382,3 +382,28 @@ TEST(Solid3D, TwoThreadsGiveTheSameRunToTheBit) {
   for (int n = 0; n < a.size(); ++n) differ += a.x[n] != b.x[n] || a.y[n] != b.y[n] || a.z[n] != b.z[n];
   EXPECT_EQ(differ, 0);
 }
+
+// An oblique impact as a half model (symmetry plane y = 0), run through the solver's entry point
+// like any scene: a 3 mm sphere at 2 km/s and 45 degrees on a 2 mm plate, with failure and
+// particles, 2 us. No constraint acts along x (the held rim fixes z only), so the x momentum of
+// all material, nodes and particles, is conserved to round-off; the ledger within 1%.
+TEST(Solid3D, ObliqueImpactHalfModelConservesTangentialMomentum) {
+  Scene scene = load_scene(
+      std::string(HVI_SOURCE_DIR) + "/configs/scenes/sphere_on_plate.json",
+      {"formulation=auto", "projectile.obliquity_deg=45", "projectile.diameter_mm=3", "projectile.velocity_km_s=2",
+       "target.thickness_mm=2", "target.radius_mm=6", "time.end_us=2", "time.snapshots_us=[]", "output.hdf5=false"});
+  ASSERT_EQ(scene.formulation, Formulation::three_d);
+  Simulation3 sim(scene_3d(scene));
+  const RunResult3 r = sim.run();
+  ASSERT_TRUE(r.ok) << r.error;
+  std::printf(
+      "oblique 45 deg: x momentum %.6e -> %.6e (%.1e relative), energy error %.2e, %d particles, %ld steps, "
+      "%.1f s\n",
+      r.momentum0[0], r.momentum[0], std::abs(r.momentum[0] / r.momentum0[0] - 1), r.energy_error, r.particles, r.steps,
+      r.wall_s);
+  EXPECT_NEAR(r.momentum0[0] / r.momentum0[2], -1.0, 1e-12);  // the velocity at 45 degrees
+  EXPECT_GT(r.momentum0[0], 0.0);
+  EXPECT_NEAR(r.momentum[0], r.momentum0[0], 1e-11 * r.momentum0[0]);
+  EXPECT_LT(r.energy_error, 0.01);
+  EXPECT_GT(r.particles, 0);  // it failed and converted
+}
