@@ -34,6 +34,18 @@ double weighted_percentile(std::vector<std::pair<double, double>> value_weight, 
 
 }  // namespace
 
+double leading_half_velocity(std::vector<MassPiece>& pieces, double mass) {
+  std::sort(pieces.begin(), pieces.end(), [](const MassPiece& a, const MassPiece& b) { return a.advance > b.advance; });
+  double lead_mass = 0, lead_momentum = 0;
+  for (const MassPiece& q : pieces) {
+    const double share = std::min(q.mass, 0.5 * mass - lead_mass);
+    if (share <= 0.0) break;
+    lead_mass += share;
+    lead_momentum += share * q.velocity;
+  }
+  return lead_momentum / lead_mass;
+}
+
 Measurements measure(const Scene& scene, const State& s) {
   Measurements m;
   const NodeStore& nodes = s.nodes;
@@ -51,10 +63,7 @@ Measurements measure(const Scene& scene, const State& s) {
     // (distance along the impact direction, mass, axial velocity); the residual is the
     // mass-weighted mean velocity of the leading half of the mass, the item that straddles the
     // half counted with the share of its mass that falls inside it.
-    struct Piece {
-      double advance, mass, vz;
-    };
-    std::vector<Piece> pieces;
+    std::vector<MassPiece> pieces;
     double mass = 0, momentum = 0, particle_mass = 0;
     for (int n = 0; n < nodes.size(); ++n)
       if (nodes.part[n] == projectile) pieces.push_back({direction * nodes.z[n], nodes.mass[n], nodes.vz[n]});
@@ -63,21 +72,13 @@ Measurements measure(const Scene& scene, const State& s) {
         pieces.push_back({direction * particles.z[i], particles.mass[i], particles.vz[i]});
         particle_mass += particles.mass[i];
       }
-    for (const Piece& q : pieces) {
+    for (const MassPiece& q : pieces) {
       mass += q.mass;
-      momentum += q.mass * q.vz;
+      momentum += q.mass * q.velocity;
     }
     if (mass > 0 && speed > 0) {
       m.com_velocity_pct = 100.0 * direction * (momentum / mass) / speed;
-      std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.advance > b.advance; });
-      double lead_mass = 0, lead_momentum = 0;
-      for (const Piece& q : pieces) {
-        const double share = std::min(q.mass, 0.5 * mass - lead_mass);
-        if (share <= 0.0) break;
-        lead_mass += share;
-        lead_momentum += share * q.vz;
-      }
-      m.residual_velocity_pct = 100.0 * direction * (lead_momentum / lead_mass) / speed;
+      m.residual_velocity_pct = 100.0 * direction * leading_half_velocity(pieces, mass) / speed;
     }
 
     // Converted mass: % of the projectile's mass that became particles by a failure criterion or

@@ -1,5 +1,7 @@
 #include "measurements_3d.hpp"
 
+#include "measurements.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -16,10 +18,7 @@ Measurements3 measure_3d(const State3& s, int projectile, int target, const std:
   const HexElementStore& elems = s.elems;
   const double len = std::sqrt(direction[0] * direction[0] + direction[1] * direction[1] + direction[2] * direction[2]);
   const double d[3] = {direction[0] / len, direction[1] / len, direction[2] / len};
-  struct Piece {
-    double advance, mass, velocity;  // along d
-  };
-  std::vector<Piece> pieces;
+  std::vector<MassPiece> pieces;  // along d
   for (int n = 0; n < nodes.size(); ++n)
     if (nodes.part[n] == projectile && nodes.mass[n] > 0.0)
       pieces.push_back({nodes.x[n] * d[0] + nodes.y[n] * d[1] + nodes.z[n] * d[2], nodes.mass[n],
@@ -32,7 +31,7 @@ Measurements3 measure_3d(const State3& s, int projectile, int target, const std:
       particle_mass += P.mass[i];
     }
   double mass = 0, momentum = 0;
-  for (const Piece& q : pieces) {
+  for (const MassPiece& q : pieces) {
     mass += q.mass;
     momentum += q.mass * q.velocity;
   }
@@ -42,15 +41,7 @@ Measurements3 measure_3d(const State3& s, int projectile, int target, const std:
   const double speed = len;
   if (mass > 0 && speed > 0) {
     m.com_velocity_pct = 100.0 * (momentum / mass) / speed;
-    std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.advance > b.advance; });
-    double lead_mass = 0, lead_momentum = 0;
-    for (const Piece& q : pieces) {
-      const double share = std::min(q.mass, 0.5 * mass - lead_mass);
-      if (share <= 0.0) break;
-      lead_mass += share;
-      lead_momentum += share * q.velocity;
-    }
-    m.residual_velocity_pct = 100.0 * (lead_momentum / lead_mass) / speed;
+    m.residual_velocity_pct = 100.0 * leading_half_velocity(pieces, mass) / speed;
   }
   if (initial_mass > 0) m.converted_pct = 100.0 * particle_mass / initial_mass;
 

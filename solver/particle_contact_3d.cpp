@@ -11,14 +11,16 @@ std::int64_t corner_key(const std::array<int, 4>& f) {
 }
 }  // namespace
 
-double ParticleContact3::spring_force(const Spring* previous, Spring& now, double overlap, double closing,
-                                      double m_reduced, double dt) const {
-  const double k = k_over_m_ * m_reduced;
-  // a new contact grows from its own closing motion over this step, an old one by its overlap's change
-  const double increment = previous ? overlap - previous->overlap : std::min(overlap, std::max(0.0, closing) * dt);
-  now.force = std::max(0.0, (previous ? previous->force : 0.0) + k * increment);
-  now.overlap = overlap;
-  return std::max(0.0, now.force + 2.0 * params_.damping_ratio * std::sqrt(k * m_reduced) * closing);
+void ParticleContact3::contact_force(double fn, const double n[3], const double u[3], double closing, double m_reduced,
+                                     double dt, double f[3]) const {
+  double t[3], slip = 0;
+  for (int k = 0; k < 3; ++k) {
+    t[k] = u[k] + closing * n[k];  // u - (u . n) n, with closing = -u . n
+    slip += t[k] * t[k];
+  }
+  slip = std::sqrt(slip);
+  const double ft = slip > 0 ? std::min(params_.friction * fn, m_reduced * slip / dt) / slip : 0.0;
+  for (int k = 0; k < 3; ++k) f[k] = fn * n[k] - ft * t[k];
 }
 
 void ParticleContact3::build_particle_grid(const ParticleStore3& P) {
@@ -93,15 +95,8 @@ int ParticleContact3::particle_pairs(ParticleStore3& P, double dt) {
             Spring& now = pairs_now_[key];
             const double fn =
                 spring_force(prev == pairs_prev_.end() ? nullptr : &prev->second, now, overlap, closing, m_reduced, dt);
-            // Coulomb friction against the tangential slip, capped so it cannot reverse it in a step
-            double t[3], slip = 0;
-            for (int k = 0; k < 3; ++k) {
-              t[k] = u[k] + closing * n[k];
-              slip += t[k] * t[k];
-            }
-            slip = std::sqrt(slip);
-            const double ft = slip > 0 ? std::min(params_.friction * fn, m_reduced * slip / dt) / slip : 0.0;
-            const double f[3] = {fn * n[0] - ft * t[0], fn * n[1] - ft * t[1], fn * n[2] - ft * t[2]};
+            double f[3];
+            contact_force(fn, n, u, closing, m_reduced, dt, f);
             P.fx[i] += f[0];
             P.fy[i] += f[1];
             P.fz[i] += f[2];
@@ -262,14 +257,8 @@ int ParticleContact3::particle_faces(ParticleStore3& P, NodeStore3& nodes, const
     const bool same = face_key_prev_[i] == key;
     face_key_now_[i] = key;
     const double fn = spring_force(same ? &face_prev_[i] : nullptr, face_now_[i], r - hit.gap, closing, m_reduced, dt);
-    double t[3], slip = 0;
-    for (int k = 0; k < 3; ++k) {
-      t[k] = u[k] + closing * n[k];
-      slip += t[k] * t[k];
-    }
-    slip = std::sqrt(slip);
-    const double ft = slip > 0 ? std::min(params_.friction * fn, m_reduced * slip / dt) / slip : 0.0;
-    const double f[3] = {fn * n[0] - ft * t[0], fn * n[1] - ft * t[1], fn * n[2] - ft * t[2]};
+    double f[3];
+    contact_force(fn, n, u, closing, m_reduced, dt, f);
     P.fx[i] += f[0];
     P.fy[i] += f[1];
     P.fz[i] += f[2];

@@ -17,6 +17,7 @@
 
 #include "particle_contact.hpp"
 #include "penalty_contact_3d.hpp"
+#include "penalty_spring.hpp"
 #include "state_3d.hpp"
 
 namespace hvi {
@@ -36,16 +37,21 @@ class ParticleContact3 {
   double time_step_limit() const { return dt_limit_; }
 
  private:
-  struct Spring {
-    double force = 0, overlap = 0;
-  };
+  using Spring = SpringState;
   void build_particle_grid(const ParticleStore3& P);
   void build_face_grid(const NodeStore3& nodes, const PenaltyContact3& surfaces, double pad);
   int particle_pairs(ParticleStore3& P, double dt);
   int particle_faces(ParticleStore3& P, NodeStore3& nodes, const PenaltyContact3& surfaces, double dt);
   // The normal force of a spring now at `overlap`, `closing` its closing speed (> 0 approaching).
   double spring_force(const Spring* previous, Spring& now, double overlap, double closing, double m_reduced,
-                      double dt) const;
+                      double dt) const {
+    return incremental_spring_force(previous, now, overlap, closing, k_over_m_ * m_reduced, m_reduced,
+                                    params_.damping_ratio, dt);
+  }
+  // Adds the normal force fn along n and Coulomb friction against the tangential slip of the
+  // relative velocity u (capped so it cannot reverse the slip within a step) to f.
+  void contact_force(double fn, const double n[3], const double u[3], double closing, double m_reduced, double dt,
+                     double f[3]) const;
 
   ParticleContactParams params_;
   double k_over_m_ = 0;  // s / dt_k^2

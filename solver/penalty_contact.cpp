@@ -5,6 +5,8 @@
 #include <limits>
 #include <map>
 
+#include "penalty_spring.hpp"
+
 namespace hvi {
 
 namespace {
@@ -225,25 +227,22 @@ int PenaltyContact::contact_pair(NodeStore& nodes, int slave_part, int master_pa
     // normal whose compression never stored it (the Whipple and tiny-element contact runs stop
     // with "contact created energy").
     const double penetration = -best_gap;
-    double increment = penetration - last_penetration_[n];
     const std::int64_t face = (static_cast<std::int64_t>(a) << 32) | static_cast<std::uint32_t>(b);
-    if (!touching_prev_[n] || face_[n] != face) {  // a new contact, or it slid onto another face
-      const double vn = (nodes.vr[n] - wa * nodes.vr[a] - wb * nodes.vr[b]) * best_nr +
-                        (nodes.vz[n] - wa * nodes.vz[a] - wb * nodes.vz[b]) * best_nz;
-      increment = std::min(penetration, std::max(0.0, -vn) * dt);
-      normal_force_[n] = 0.0;
-    }
-    touching_[n] = 1;
-    face_[n] = face;
-    last_penetration_[n] = penetration;
-    const double k = penalty_scale_ * m_reduced / (dt * dt);
-    const double spring = std::max(0.0, normal_force_[n] + k * increment);
-    normal_force_[n] = spring;
+    // A new contact, or one that slid onto another face, starts a new spring (penalty_spring.hpp).
     // Normal dashpot while touching (a fraction of critical damping): calms the contact's own
     // chatter; its work is dissipated and booked with the contact energy.
     const double closing = -((nodes.vr[n] - wa * nodes.vr[a] - wb * nodes.vr[b]) * best_nr +
                              (nodes.vz[n] - wa * nodes.vz[a] - wb * nodes.vz[b]) * best_nz);
-    const double force = std::max(0.0, spring + 2.0 * damping_ratio_ * std::sqrt(k * m_reduced) * closing);
+    const SpringState previous{normal_force_[n], last_penetration_[n]};
+    const bool same = touching_prev_[n] && face_[n] == face;
+    SpringState now;
+    const double force =
+        incremental_spring_force(same ? &previous : nullptr, now, penetration, closing,
+                                 penalty_scale_ * m_reduced / (dt * dt), m_reduced, damping_ratio_, dt);
+    touching_[n] = 1;
+    face_[n] = face;
+    normal_force_[n] = now.force;
+    last_penetration_[n] = now.penetration;
     const double f_r = force * best_nr, f_z = force * best_nz;
     nodes.fr[n] += f_r;
     nodes.fz[n] += f_z;

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "hexahedron.hpp"
+#include "penalty_spring.hpp"
 
 namespace hvi {
 
@@ -271,19 +272,18 @@ int PenaltyContact3::contact_pair(NodeStore3& nodes, int slave_part, int master_
     const double m_slave = nodes.mass[n], m_reduced = m_slave * m_master / (m_slave + m_master);
     const double penetration = -hit.gap;
     const double closing = -dot(velocity(nodes, n) - vf, Vec{hit.normal[0], hit.normal[1], hit.normal[2]});
-    double increment = penetration - last_penetration_[n];
     const std::int64_t key = face_key(face);
-    if (!touching_prev_[n] || face_[n] != key) {  // a new contact: from the node's own closing motion
-      increment = std::min(penetration, std::max(0.0, closing) * dt);
-      normal_force_[n] = 0.0;
-    }
+    // the spring goes on while the node stays on the face it touched; a new face starts a new one
+    const SpringState previous{normal_force_[n], last_penetration_[n]};
+    const bool same = touching_prev_[n] && face_[n] == key;
+    SpringState now;
+    const double force =
+        incremental_spring_force(same ? &previous : nullptr, now, penetration, closing,
+                                 penalty_scale_ * m_reduced / (dt * dt), m_reduced, damping_ratio_, dt);
     touching_[n] = 1;
     face_[n] = key;
-    last_penetration_[n] = penetration;
-    const double k = penalty_scale_ * m_reduced / (dt * dt);
-    const double spring = std::max(0.0, normal_force_[n] + k * increment);
-    normal_force_[n] = spring;
-    const double force = std::max(0.0, spring + 2.0 * damping_ratio_ * std::sqrt(k * m_reduced) * closing);
+    normal_force_[n] = now.force;
+    last_penetration_[n] = now.penetration;
     const double f[3] = {force * hit.normal[0], force * hit.normal[1], force * hit.normal[2]};
     nodes.fx[n] += f[0];
     nodes.fy[n] += f[1];

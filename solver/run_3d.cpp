@@ -21,8 +21,9 @@ RunResult run_3d(const Scene& scene, const RunOptions& options) {
     result.status = RunStatus::error;
     result.stop_reason = StopReason::error;
     result.outcome = Outcome::error;
-    result.error = "the 3D formulation does not classify outcomes yet (issue 15): set \"classify\": "
-                   "{\"enabled\": false} or run the scene axisymmetric";
+    result.error =
+        "the 3D formulation does not classify outcomes yet (issue 15): set \"classify\": "
+        "{\"enabled\": false} or run the scene axisymmetric";
     return result;
   }
   const auto start = std::chrono::steady_clock::now();
