@@ -24,31 +24,92 @@ constexpr double kRoundOff = 1e-9;
 // The wall must stay quiet this long after its kinetic energy peaked before it counts as settled.
 constexpr double kSettleTime = 2e-6;
 
+// What the classification reads of a state, in either formulation: nodes and particles as
+// (r, z) about the impact axis with their axial velocity, elements by their corners, and the
+// factor that turns the model's masses into the whole body's (2 pi for per-radian rings, 4 for a
+// quarter model, 2 for a half model). The axisymmetric view reads the stores as they are, so its
+// arithmetic is the one this file always did.
+struct AxisymmetricView {
+  const State& s;
+  static constexpr int kCorners = 4;
+  double full = kTwoPi;
+  int nodes() const { return s.nodes.size(); }
+  double r(int n) const { return s.nodes.r[n]; }
+  double z(int n) const { return s.nodes.z[n]; }
+  double vz(int n) const { return s.nodes.vz[n]; }
+  double node_mass(int n) const { return s.nodes.mass[n]; }
+  double speed2(int n) const { return s.nodes.vr[n] * s.nodes.vr[n] + s.nodes.vz[n] * s.nodes.vz[n]; }
+  int elems() const { return s.elems.size(); }
+  bool alive(int e) const { return s.elems.alive[e]; }
+  int part(int e) const { return s.elems.part[e]; }
+  double mass(int e) const { return s.elems.mass[e]; }
+  const std::array<int, 4>& corners(int e) const { return s.elems.nodes[e]; }
+  int particles() const { return s.particles.size(); }
+  double p_r(int i) const { return s.particles.r[i]; }
+  double p_z(int i) const { return s.particles.z[i]; }
+  double p_vz(int i) const { return s.particles.vz[i]; }
+  double p_mass(int i) const { return s.particles.mass[i]; }
+  double p_extent(int i) const { return s.particles.nominal_radius[i]; }
+  int p_part(int i) const { return s.particles.part[i]; }
+  FailureMode p_mode(int i) const { return s.particles.mode[i]; }
+};
+
+// The 3D state about the z axis through the first contact point (x = y = 0).
+struct View3 {
+  const State3& s;
+  static constexpr int kCorners = 8;
+  double full = 4.0;
+  int nodes() const { return s.nodes.size(); }
+  double r(int n) const { return std::hypot(s.nodes.x[n], s.nodes.y[n]); }
+  double z(int n) const { return s.nodes.z[n]; }
+  double vz(int n) const { return s.nodes.vz[n]; }
+  double node_mass(int n) const { return s.nodes.mass[n]; }
+  double speed2(int n) const {
+    return s.nodes.vx[n] * s.nodes.vx[n] + s.nodes.vy[n] * s.nodes.vy[n] + s.nodes.vz[n] * s.nodes.vz[n];
+  }
+  int elems() const { return s.elems.size(); }
+  bool alive(int e) const { return s.elems.alive[e]; }
+  int part(int e) const { return s.elems.part[e]; }
+  double mass(int e) const { return s.elems.mass[e]; }
+  const std::array<int, 8>& corners(int e) const { return s.elems.nodes[e]; }
+  int particles() const { return s.particles.size(); }
+  double p_r(int i) const { return std::hypot(s.particles.x[i], s.particles.y[i]); }
+  double p_z(int i) const { return s.particles.z[i]; }
+  double p_vz(int i) const { return s.particles.vz[i]; }
+  double p_mass(int i) const { return s.particles.mass[i]; }
+  double p_extent(int i) const { return s.particles.radius[i]; }
+  int p_part(int i) const { return s.particles.part[i]; }
+  FailureMode p_mode(int i) const { return s.particles.mode[i]; }
+};
+
 int part_index(const Scene& scene, const std::string& name) {
   for (std::size_t i = 0; i < scene.parts.size(); ++i)
     if (scene.parts[i].name == name) return static_cast<int>(i);
   return -1;
 }
 
-// An element's centroid and its mean axial velocity (means of its four nodes).
+// An element's centroid and its mean axial velocity (means of its nodes).
 struct Centroid {
   double r = 0, z = 0, vz = 0;
 };
-Centroid centroid(const NodeStore& nodes, const std::array<int, 4>& quad) {
+template <class View>
+Centroid centroid(const View& v, int e) {
+  constexpr double w = 1.0 / View::kCorners;
   Centroid c;
-  for (int n : quad) {
-    c.r += 0.25 * nodes.r[n];
-    c.z += 0.25 * nodes.z[n];
-    c.vz += 0.25 * nodes.vz[n];
+  for (int n : v.corners(e)) {
+    c.r += w * v.r(n);
+    c.z += w * v.z(n);
+    c.vz += w * v.vz(n);
   }
   return c;
 }
 
 // Half an element's size, as the largest distance from its centroid to a node: it covers the
 // element's whole extent, sheared or stretched as a loose fragment may be.
-double half_size(const NodeStore& nodes, const std::array<int, 4>& quad, const Centroid& c) {
+template <class View>
+double half_size(const View& v, int e, const Centroid& c) {
   double d = 0;
-  for (int n : quad) d = std::max(d, std::hypot(nodes.r[n] - c.r, nodes.z[n] - c.z));
+  for (int n : v.corners(e)) d = std::max(d, std::hypot(v.r(n) - c.r, v.z(n) - c.z));
   return d;
 }
 
@@ -60,21 +121,21 @@ struct BodyShape {
   double kinetic_energy = 0;  // per radian
   bool exists() const { return min_r < kNone; }
 };
-BodyShape body_shape(const State& s, const std::vector<char>& body) {
-  const NodeStore& nodes = s.nodes;
-  std::vector<char> body_node(nodes.size(), 0);
-  for (int e = 0; e < s.elems.size(); ++e)
+template <class View>
+BodyShape body_shape(const View& v, const std::vector<char>& body) {
+  std::vector<char> body_node(v.nodes(), 0);
+  for (int e = 0; e < v.elems(); ++e)
     if (body[e])
-      for (int n : s.elems.nodes[e]) body_node[n] = 1;
+      for (int n : v.corners(e)) body_node[n] = 1;
   BodyShape b;
-  for (int n = 0; n < nodes.size(); ++n) {
+  for (int n = 0; n < v.nodes(); ++n) {
     if (!body_node[n]) continue;
-    b.min_r = std::min(b.min_r, nodes.r[n]);
-    if (nodes.z[n] < b.min_z) {
-      b.min_z = nodes.z[n];
-      b.rear_vz = nodes.vz[n];
+    b.min_r = std::min(b.min_r, v.r(n));
+    if (v.z(n) < b.min_z) {
+      b.min_z = v.z(n);
+      b.rear_vz = v.vz(n);
     }
-    b.kinetic_energy += 0.5 * nodes.mass[n] * (nodes.vr[n] * nodes.vr[n] + nodes.vz[n] * nodes.vz[n]);
+    b.kinetic_energy += 0.5 * v.node_mass(n) * v.speed2(n);
   }
   return b;
 }
@@ -82,13 +143,14 @@ BodyShape body_shape(const State& s, const std::vector<char>& body) {
 // Material of other parts (particles, element centroids) beyond the rear face inside the opening's
 // radius: it came through the opening (SPEC §5 "any material passing its rear face through such a
 // hole"), whatever the opening's size. Its mass, count and deepest point; nullopt if none.
-std::optional<OutcomeEvidence> material_through_opening(const Scene& scene, const State& s, int wall, double rear,
+template <class View>
+std::optional<OutcomeEvidence> material_through_opening(const Scene& scene, const View& v, int wall, double rear,
                                                         double opening_r) {
   OutcomeEvidence ev;
   double deepest = rear - kMargin;
   auto consider = [&](double r, double z, double m, int part) {
     if (part == wall || z >= rear - kMargin || r >= opening_r) return;
-    ev.mass_g += kTwoPi * m * 1e3;
+    ev.mass_g += v.full * m * 1e3;
     ++ev.count;
     if (z < deepest) {
       deepest = z;
@@ -97,14 +159,11 @@ std::optional<OutcomeEvidence> material_through_opening(const Scene& scene, cons
       ev.material = scene.parts[part].name;
     }
   };
-  const ParticleStore& particles = s.particles;
-  for (int i = 0; i < particles.size(); ++i)
-    consider(particles.r[i], particles.z[i], particles.mass[i], particles.part[i]);
-  const ElementStore& elems = s.elems;
-  for (int e = 0; e < elems.size(); ++e) {
-    if (!elems.alive[e] || elems.part[e] == wall) continue;
-    const Centroid c = centroid(s.nodes, elems.nodes[e]);
-    consider(c.r, c.z, elems.mass[e], elems.part[e]);
+  for (int i = 0; i < v.particles(); ++i) consider(v.p_r(i), v.p_z(i), v.p_mass(i), v.p_part(i));
+  for (int e = 0; e < v.elems(); ++e) {
+    if (!v.alive(e) || v.part(e) == wall) continue;
+    const Centroid c = centroid(v, e);
+    consider(c.r, c.z, v.mass(e), v.part(e));
   }
   if (ev.count == 0) return {};
   ev.criterion = "material passed the wall's rear face through a hole";
@@ -114,9 +173,9 @@ std::optional<OutcomeEvidence> material_through_opening(const Scene& scene, cons
 // SPEC §5 perforation of a wall whose plate body has come off the axis: material has passed the
 // rear face through the opening, or the opening itself is a through-hole of at least
 // classify.min_hole_diameter (docs/measurements.md gives the reasons for both).
-std::optional<OutcomeEvidence> perforation(const Scene& scene, const State& s, int wall, double rear,
-                                           double opening_r) {
-  std::optional<OutcomeEvidence> ev = material_through_opening(scene, s, wall, rear, opening_r);
+template <class View>
+std::optional<OutcomeEvidence> perforation(const Scene& scene, const View& v, int wall, double rear, double opening_r) {
+  std::optional<OutcomeEvidence> ev = material_through_opening(scene, v, wall, rear, opening_r);
   if (!ev && 2.0 * opening_r + kRoundOff >= scene.classify.min_hole_diameter) {
     ev = OutcomeEvidence{};
     ev->criterion = "hole through the wall's thickness";
@@ -147,7 +206,7 @@ class DisjointSets {
 
 // One bit of loose wall material: a particle or an element fragment.
 struct LooseBit {
-  double r, z, vz, mass;  // mass per radian
+  double r, z, vz, mass;  // the model's mass (per radian in 2D)
   double extent;  // a particle's nominal radius, an element's half size
   bool particle;
 };
@@ -158,33 +217,30 @@ struct LooseBit {
 // fracture; at the free rear face of a 4.4 mm plate such removals were the whole "spall" of
 // 0.5 mm projectiles at every velocity. Every other mode is a fracture, whatever criterion it
 // names. Element fragments sharing a node are joined into one set.
-std::vector<LooseBit> loose_wall_bits(const Scene& scene, const State& s, int wall, const std::vector<char>& body,
+template <class View>
+std::vector<LooseBit> loose_wall_bits(const Scene& scene, const View& v, int wall, const std::vector<char>& body,
                                       DisjointSets& sets) {
-  const NodeStore& nodes = s.nodes;
-  const ElementStore& elems = s.elems;
-  const ParticleStore& particles = s.particles;
   std::vector<LooseBit> bits;
-  std::vector<int> node_bit(nodes.size(), -1);
-  for (int e = 0; e < elems.size(); ++e) {
-    if (!elems.alive[e] || elems.part[e] != wall || body[e]) continue;
-    const Centroid c = centroid(nodes, elems.nodes[e]);
+  std::vector<int> node_bit(v.nodes(), -1);
+  for (int e = 0; e < v.elems(); ++e) {
+    if (!v.alive(e) || v.part(e) != wall || body[e]) continue;
+    const Centroid c = centroid(v, e);
     const int bit = sets.add();
-    bits.push_back({c.r, c.z, c.vz, elems.mass[e], half_size(nodes, elems.nodes[e], c), false});
-    for (int n : elems.nodes[e]) {
+    bits.push_back({c.r, c.z, c.vz, v.mass(e), half_size(v, e, c), false});
+    for (int n : v.corners(e)) {
       if (node_bit[n] < 0) node_bit[n] = bit;
       else sets.unite(node_bit[n], bit);
     }
   }
-  for (int i = 0; i < particles.size(); ++i) {
-    if (particles.part[i] != wall) continue;
-    if (scene.classify.spall_needs_fracture && particles.mode[i] == FailureMode::none) continue;
+  for (int i = 0; i < v.particles(); ++i) {
+    if (v.p_part(i) != wall) continue;
+    if (scene.classify.spall_needs_fracture && v.p_mode(i) == FailureMode::none) continue;
     sets.add();
     // The nominal radius, not the contact radius: that one starts at zero on conversion and is
     // fitted to the free space around the particle, while the nominal one is the particle's own
     // share of its element (half its cell's size), so neighbours from one element or from adjacent
-    // elements touch.
-    bits.push_back(
-        {particles.r[i], particles.z[i], particles.vz[i], particles.mass[i], particles.nominal_radius[i], true});
+    // elements touch. (A 3D sphere's radius is its nominal one.)
+    bits.push_back({v.p_r(i), v.p_z(i), v.p_vz(i), v.p_mass(i), v.p_extent(i), true});
   }
   return bits;
 }
@@ -221,16 +277,17 @@ void join_touching_bits(const std::vector<LooseBit>& bits, DisjointSets& sets) {
 // A piece of loose wall material: its mass, mass-weighted axial position and velocity, and its
 // farthest bit beyond the face.
 struct Piece {
-  double mass = 0, mz = 0, mvz = 0;  // per radian; mz, mvz: sums of m z and m vz
+  double mass = 0, mz = 0, mvz = 0;  // the model's mass; mz, mvz: sums of m z and m vz
   int count = 0;
   double far_r = 0, far_z = kNone;
   double z() const { return mz / mass; }
   double vz() const { return mvz / mass; }
 };
 
-std::vector<Piece> loose_wall_pieces(const Scene& scene, const State& s, int wall, const std::vector<char>& body) {
+template <class View>
+std::vector<Piece> loose_wall_pieces(const Scene& scene, const View& v, int wall, const std::vector<char>& body) {
   DisjointSets sets;
-  const std::vector<LooseBit> bits = loose_wall_bits(scene, s, wall, body, sets);
+  const std::vector<LooseBit> bits = loose_wall_bits(scene, v, wall, body, sets);
   join_touching_bits(bits, sets);
   std::vector<int> piece_of(bits.size(), -1);
   std::vector<Piece> pieces;
@@ -258,36 +315,33 @@ std::vector<Piece> loose_wall_pieces(const Scene& scene, const State& s, int wal
 // classify.spall_gap beyond the rear face, that moves away from it faster than the face itself, and
 // that weighs at least classify.min_spall_mass (full ring). nullopt if there is none.
 std::optional<OutcomeEvidence> detached_spall(const Scene& scene, const std::vector<Piece>& pieces, double rear,
-                                              double rear_vz) {
+                                              double rear_vz, double full) {
   const Piece* heaviest = nullptr;
   for (const Piece& p : pieces) {
     if (p.z() >= rear - scene.classify.spall_gap || p.vz() >= std::min(0.0, rear_vz)) continue;
-    if (kTwoPi * p.mass < scene.classify.min_spall_mass) continue;
+    if (full * p.mass < scene.classify.min_spall_mass) continue;
     if (!heaviest || p.mass > heaviest->mass) heaviest = &p;
   }
   if (!heaviest) return {};
   OutcomeEvidence ev;
   ev.criterion = "wall material detached from its rear face, moving away";
-  ev.mass_g = kTwoPi * heaviest->mass * 1e3;
+  ev.mass_g = full * heaviest->mass * 1e3;
   ev.count = heaviest->count;
   ev.r_mm = heaviest->far_r * 1e3;
   ev.z_mm = heaviest->far_z * 1e3;
   return ev;
 }
-}  // namespace
-
-std::vector<char> plate_body(const Scene& scene, const State& s, int part) {
-  const NodeStore& nodes = s.nodes;
-  const ElementStore& elems = s.elems;
+template <class View>
+std::vector<char> plate_body_of(const Scene& scene, const View& v, int part) {
   const double edge = 0.999 * scene.parts[part].radius;
-  std::vector<std::vector<int>> node_elems(nodes.size());
+  std::vector<std::vector<int>> node_elems(v.nodes());
   std::vector<int> stack;
-  std::vector<char> in_plate(elems.size(), 0);
-  for (int e = 0; e < elems.size(); ++e) {
-    if (elems.part[e] != part || !elems.alive[e]) continue;
-    for (int n : elems.nodes[e]) {
+  std::vector<char> in_plate(v.elems(), 0);
+  for (int e = 0; e < v.elems(); ++e) {
+    if (v.part(e) != part || !v.alive(e)) continue;
+    for (int n : v.corners(e)) {
       node_elems[n].push_back(e);
-      if (nodes.r[n] >= edge && !in_plate[e]) {
+      if (v.r(n) >= edge && !in_plate[e]) {
         in_plate[e] = 1;
         stack.push_back(e);
       }
@@ -296,7 +350,7 @@ std::vector<char> plate_body(const Scene& scene, const State& s, int part) {
   while (!stack.empty()) {
     const int e = stack.back();
     stack.pop_back();
-    for (int n : elems.nodes[e])
+    for (int n : v.corners(e))
       for (int other : node_elems[n])
         if (!in_plate[other]) {
           in_plate[other] = 1;
@@ -305,20 +359,42 @@ std::vector<char> plate_body(const Scene& scene, const State& s, int part) {
   }
   return in_plate;
 }
+}  // namespace
+
+std::vector<char> plate_body(const Scene& scene, const State& s, int part) {
+  return plate_body_of(scene, AxisymmetricView{s}, part);
+}
 
 OutcomeMonitor::OutcomeMonitor(const Scene& scene, const State&) : scene_(scene) {
   wall_ = part_index(scene, scene.classify.wall);
   if (wall_ >= 0) rear_z0_ = scene.parts[wall_].front_z - scene.parts[wall_].thickness;
 }
 
+OutcomeMonitor::OutcomeMonitor(const Scene& scene, const State3&, double full_body_factor)
+    : scene_(scene), full_(full_body_factor) {
+  wall_ = part_index(scene, scene.classify.wall);
+  if (wall_ >= 0) rear_z0_ = scene.parts[wall_].front_z - scene.parts[wall_].thickness;
+}
+
 std::optional<StopReason> OutcomeMonitor::check(const State& s) {
+  return check_view(AxisymmetricView{s}, s.t - s.t_impact, s.t);
+}
+
+std::optional<StopReason> OutcomeMonitor::check(const State3& s, double t_impact) {
+  View3 v{s};
+  v.full = full_;
+  return check_view(v, s.t - t_impact, s.t);
+}
+
+template <class View>
+std::optional<StopReason> OutcomeMonitor::check_view(const View& v, double since_impact, double t) {
   if (wall_ < 0) return {};
-  const double t_us = (s.t - s.t_impact) * 1e6;
-  const std::vector<char> body = plate_body(scene_, s, wall_);
-  const BodyShape shape = body_shape(s, body);
+  const double t_us = since_impact * 1e6;
+  const std::vector<char> body = plate_body_of(scene_, v, wall_);
+  const BodyShape shape = body_shape(v, body);
   if (shape.kinetic_energy > peak_wall_ke_) {
     peak_wall_ke_ = shape.kinetic_energy;
-    peak_time_ = s.t;
+    peak_time_ = t;
   }
   const double rear = std::min(rear_z0_, shape.min_z);  // the rear face, bulged or not
   if (shape.exists()) last_opening_r_ = shape.min_r;
@@ -326,11 +402,11 @@ std::optional<StopReason> OutcomeMonitor::check(const State& s) {
   // Only once the plate body has come off the axis (normal impact: an opening is centred on it)
   // can the wall be perforated.
   if (!perforation_ && shape.exists() && shape.min_r > kMargin) {
-    perforation_ = perforation(scene_, s, wall_, rear, shape.min_r);
+    perforation_ = perforation(scene_, v, wall_, rear, shape.min_r);
     if (perforation_) perforation_->time_us = t_us;
   }
   if (!spall_) {
-    spall_ = detached_spall(scene_, loose_wall_pieces(scene_, s, wall_, body), rear, shape.rear_vz);
+    spall_ = detached_spall(scene_, loose_wall_pieces(scene_, v, wall_, body), rear, shape.rear_vz, v.full);
     if (spall_) {
       spall_->material = scene_.parts[wall_].name;
       spall_->time_us = t_us;
@@ -342,7 +418,7 @@ std::optional<StopReason> OutcomeMonitor::check(const State& s) {
   // Settled: the wall was hit, and its kinetic energy has decayed to a small fraction of its peak
   // for a while (SPEC §5: "the rear wall's kinetic energy has decayed").
   if (peak_wall_ke_ > 0 && shape.kinetic_energy < scene_.classify.settled_fraction * peak_wall_ke_ &&
-      s.t - peak_time_ > kSettleTime)
+      t - peak_time_ > kSettleTime)
     return StopReason::wall_settled;
   return {};
 }

@@ -2,8 +2,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <optional>
 
 #include "measurements_3d.hpp"
+#include "outcome.hpp"
 #include "scene_3d.hpp"
 #include "simulation_3d.hpp"
 
@@ -17,18 +20,16 @@ EnergyLedger ledger_of(const EnergyTally3& t) {
 
 RunResult run_3d(const Scene& scene, const RunOptions& options) {
   RunResult result;
-  if (scene.classify.enabled) {
-    result.status = RunStatus::error;
-    result.stop_reason = StopReason::error;
-    result.outcome = Outcome::error;
-    result.error =
-        "the 3D formulation does not classify outcomes yet (issue 15): set \"classify\": "
-        "{\"enabled\": false} or run the scene axisymmetric";
-    return result;
-  }
   const auto start = std::chrono::steady_clock::now();
   const Scene3 s3 = scene_3d(scene);
   Simulation3 sim(s3, options.threads);
+  const double t_impact = time_of_impact_3d(scene);
+  // SPEC §5 on the 3D state (outcome.hpp): the same criteria, masses of the whole body
+  std::unique_ptr<OutcomeMonitor> outcome;
+  if (scene.classify.enabled)
+    outcome = std::make_unique<OutcomeMonitor>(scene, sim.state(), full_body_factor_3d(scene));
+  std::optional<StopReason> decided;
+  double next_check = 0;
   result.elements = sim.state().elems.size();
   result.nodes = sim.state().nodes.size();
   sim.begin();
@@ -40,8 +41,13 @@ RunResult run_3d(const Scene& scene, const RunOptions& options) {
       cancelled = true;
       break;
     }
+    if (outcome && sim.state().t >= next_check) {
+      next_check = sim.state().t + scene.classify.check_interval;
+      decided = outcome->check(sim.state(), t_impact);
+      if (decided) break;  // early stop once the outcome is decided
+    }
     if (options.progress && std::chrono::steady_clock::now() - last_progress > std::chrono::seconds(2)) {
-      options.progress(sim.state().t - time_of_impact_3d(scene), s3.end_time - time_of_impact_3d(scene));
+      options.progress(sim.state().t - t_impact, s3.end_time - t_impact);
       last_progress = std::chrono::steady_clock::now();
     }
   }
@@ -49,7 +55,18 @@ RunResult run_3d(const Scene& scene, const RunOptions& options) {
   const State3& s = sim.state();
   result.status = r.ok && !cancelled ? RunStatus::ok : RunStatus::error;
   result.error = cancelled ? "cancelled" : r.error;
-  result.stop_reason = cancelled ? StopReason::cancelled : r.ok ? StopReason::end_time : StopReason::error;
+  result.stop_reason = cancelled ? StopReason::cancelled
+                       : !r.ok   ? StopReason::error
+                                 : decided.value_or(StopReason::end_time);
+  if (outcome) {
+    if (result.status == RunStatus::ok) {
+      if (!decided) outcome->check(s, t_impact);  // the final state counts too
+      result.outcome = outcome->outcome();
+      result.evidence = outcome->evidence();
+    } else {
+      result.outcome = Outcome::error;  // an untrustworthy run is never a physical outcome (SPEC §5)
+    }
+  }
   result.steps = r.steps;
   result.time = r.time;
   result.min_dt = r.min_dt;
@@ -90,8 +107,8 @@ RunResult run_3d(const Scene& scene, const RunOptions& options) {
   if (scene.output.hdf5 || scene.output.pictures)
     result.warnings.push_back("the 3D formulation writes no fields or pictures yet (issue 15): none written");
   result.notes.push_back(std::string("3D formulation: ") +
-                         (s3.constraints.size() == 2 ? "quarter model (symmetry planes x = 0, y = 0)"
-                                                     : "half model (symmetry plane y = 0)") +
+                         (full_body_factor_3d(scene) == 4.0 ? "quarter model (symmetry planes x = 0, y = 0)"
+                                                            : "half model (symmetry plane y = 0)") +
                          ", " + std::to_string(options.threads) + " thread(s)");
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -21,6 +21,11 @@ double time_of_impact_3d(const Scene& scene) {
   return scene.projectile_gap / (std::abs(p->velocity_z) * std::cos(p->obliquity));
 }
 
+double full_body_factor_3d(const Scene& scene) {
+  const PartSpec* p = projectile_of(scene);
+  return p && p->obliquity != 0.0 ? 2.0 : 4.0;
+}
+
 Scene3 scene_3d(const Scene& scene) {
   Scene3 s3;
   s3.name = scene.name;

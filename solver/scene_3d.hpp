@@ -15,4 +15,8 @@ Scene3 scene_3d(const Scene& scene);
 // The 3D run's time of first contact (s): the sphere's gap along the normal over its normal speed.
 double time_of_impact_3d(const Scene& scene);
 
+// How much of the body the 3D model holds: 4 for the quarter model of a normal impact, 2 for the
+// half model of an oblique one (the factor from the model's masses to the whole body's).
+double full_body_factor_3d(const Scene& scene);
+
 }  // namespace hvi

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "measurements_3d.hpp"
+#include "outcome.hpp"
 #include "scene_3d.hpp"
 #include "scene_io.hpp"
 #include "simulation.hpp"
@@ -406,4 +407,64 @@ TEST(Solid3D, ObliqueImpactHalfModelConservesTangentialMomentum) {
   EXPECT_NEAR(r.momentum[0], r.momentum0[0], 1e-11 * r.momentum0[0]);
   EXPECT_LT(r.energy_error, 0.01);
   EXPECT_GT(r.particles, 0);  // it failed and converted
+}
+
+// SPEC §5 on a 3D state (outcome.hpp's criteria through its 3D view): a Whipple shield as a
+// quarter model, judged as built (no failure), with a 3 mm hole cut through the rear wall on the
+// axis (a perforation: a through-hole of at least classify.min_hole_diameter), and with a
+// projectile particle placed beyond the intact rear face (nothing came through a hole: not a
+// perforation) — the constructed states of tests/test_outcome.cpp in 3D.
+TEST(Solid3D, OutcomeOfConstructedWhippleStates) {
+  Scene scene =
+      load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/whipple.json",
+                 {"formulation=3d", "projectile.diameter_mm=2", "mesh.size_mm=0.5", "bumper.radius_mm=8",
+                  "rear_wall.radius_mm=8", "rear_wall.standoff_mm=10", "output.hdf5=false", "time.snapshots_us=[]"});
+  const int wall = 2;
+  ASSERT_EQ(scene.parts[wall].name, "rear_wall");
+  {
+    Simulation3 sim(scene_3d(scene));
+    OutcomeMonitor monitor(scene, sim.state(), full_body_factor_3d(scene));
+    EXPECT_FALSE(monitor.check(sim.state(), 0.0));
+    EXPECT_EQ(monitor.outcome(), Outcome::no_failure);
+  }
+  {
+    Simulation3 sim(scene_3d(scene));
+    State3& s = sim.state();
+    for (int e = 0; e < s.elems.size(); ++e) {
+      if (s.elems.part[e] != wall) continue;
+      double x = 0, y = 0;
+      for (int n : s.elems.nodes[e]) {
+        x += s.nodes.x[n] / 8;
+        y += s.nodes.y[n] / 8;
+      }
+      if (std::hypot(x, y) < 1.5e-3) s.elems.alive[e] = 0;
+    }
+    OutcomeMonitor monitor(scene, s, full_body_factor_3d(scene));
+    EXPECT_EQ(monitor.check(s, 0.0), StopReason::perforation);
+    ASSERT_EQ(monitor.outcome(), Outcome::perforation);
+    const auto ev = monitor.evidence();
+    ASSERT_TRUE(ev);
+    std::printf("3D hole: %s, diameter %.2f mm\n", ev->criterion.c_str(), ev->hole_diameter_mm);
+    EXPECT_EQ(ev->criterion, "hole through the wall's thickness");
+    EXPECT_GE(ev->hole_diameter_mm, 2.5);
+    EXPECT_LE(ev->hole_diameter_mm, 3.5);
+  }
+  {
+    Simulation3 sim(scene_3d(scene));
+    State3& s = sim.state();
+    const double rear = scene.parts[wall].front_z - scene.parts[wall].thickness;
+    ParticleStore3& P = s.particles;
+    for (auto* v : {&P.x, &P.y, &P.vx, &P.vy, &P.fx, &P.fy, &P.fz, &P.energy}) v->push_back(0.0);
+    P.z.push_back(rear - 2e-3);
+    P.vz.push_back(-3000.0);
+    P.mass.push_back(1e-6);
+    P.radius.push_back(0.25e-3);
+    P.temperature.push_back(293);
+    P.part.push_back(0);
+    P.element.push_back(0);
+    P.mode.push_back(FailureMode::cockcroft_latham);
+    OutcomeMonitor monitor(scene, s, full_body_factor_3d(scene));
+    EXPECT_FALSE(monitor.check(s, 0.0));  // the wall still reaches the axis: no opening, no perforation
+    EXPECT_EQ(monitor.outcome(), Outcome::no_failure);
+  }
 }
