@@ -227,7 +227,8 @@ double empirical_critical_diameter_mm(const json& shield, double velocity_km_s, 
     say("empirical curve only for AA6061-T6 shields and projectiles");
     return std::nan("");
   }
-  const ble::Impact impact = ble::aluminium_sphere(velocity_km_s);
+  ble::Impact impact = ble::aluminium_sphere(velocity_km_s);
+  impact.angle_deg = projectile.value("obliquity_deg", 0.0);  // the equations' obliquity form (ble.md)
   ble::CriticalDiameter dc;
   if (whipple) {
     ble::WhippleShield s = ble::project_whipple();

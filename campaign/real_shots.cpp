@@ -107,6 +107,11 @@ json real_shot_scene(const json& whipple, const RealShot& shot) {
   scene["projectile"]["material"] = material;
   scene["projectile"]["diameter_mm"] = shot.diameter_mm;
   scene["projectile"]["velocity_km_s"] = shot.velocity_km_s;
+  // An oblique shot (reference/whipple_oblique_dev.csv) is not axisymmetric: it runs in 3D (issue 15).
+  if (shot.angle_deg > 0) {
+    scene["projectile"]["obliquity_deg"] = shot.angle_deg;
+    scene["formulation"] = "3d";
+  }
   scene["bumper"]["thickness_mm"] = shot.bumper_thickness_mm;
   scene["rear_wall"]["thickness_mm"] = shot.wall_thickness_mm;
   scene["rear_wall"]["standoff_mm"] = shot.standoff_mm;

@@ -17,6 +17,7 @@
 #include <set>
 #include <thread>
 
+#include "ballistic_limit_equations.hpp"
 #include "campaign_runner.hpp"
 #include "campaign_spec.hpp"
 #include "input_hash.hpp"
@@ -228,6 +229,20 @@ TEST(CampaignSpec, EmpiricalCurveIsTheHandbooksForEachShield) {
   EXPECT_NE(note.find("extrapol"), std::string::npos) << note;
 }
 
+// An oblique shield (projectile.obliquity_deg) is compared with the equations' obliquity form
+// (ble.md): the same value as the equation at that angle, and not the normal-incidence one.
+TEST(CampaignSpec, EmpiricalCurveOfAnObliqueShieldUsesTheAngle) {
+  CampaignSpec whipple = load_campaign(whipple_campaign);
+  const double normal = empirical_critical_diameter_mm(whipple.shield, 7);
+  whipple.shield["projectile"]["obliquity_deg"] = 45;
+  ble::Impact impact = ble::aluminium_sphere(7);
+  impact.angle_deg = 45;
+  const ble::CriticalDiameter dc = ble::whipple_critical_diameter(ble::project_whipple(), impact);
+  ASSERT_TRUE(dc.valid);
+  EXPECT_NEAR(empirical_critical_diameter_mm(whipple.shield, 7), dc.diameter_mm(), 1e-9);
+  EXPECT_GT(std::abs(dc.diameter_mm() - normal), 0.05 * normal);
+}
+
 // A small real campaign end to end, then the same command again: every run is reused.
 TEST(CampaignEndToEnd, SmallCampaignBracketsEachVelocityAndIsReusedWhole) {
   const fs::path dir = scratch("e2e");
@@ -376,6 +391,29 @@ TEST(RealShots, ShieldMeshFollowsTheBumperNotTheDiameter) {
     EXPECT_DOUBLE_EQ(scene["mesh"]["size_mm"].get<double>(), 0.2) << d;
     EXPECT_NEAR(scene["mesh"]["projectile_size_mm"].get<double>(), std::min(0.2, d / 8), 1e-12) << d;
   }
+}
+
+// An oblique real shot becomes a 3D scene at the shot's angle (issue 15).
+TEST(RealShots, AnObliqueShotRunsIn3D) {
+  const json whipple = load_json_file(source_dir + "/configs/scenes/whipple.json");
+  RealShot shot;
+  shot.source = "test";
+  shot.shot_id = "1";
+  shot.projectile_material = "aa6061-t6";
+  shot.projectile_density_g_cm3 = 2.7;
+  shot.velocity_km_s = 5;
+  shot.standoff_mm = 60;
+  shot.wall_thickness_mm = 0.8;
+  shot.bumper_thickness_mm = 0.8;
+  shot.diameter_mm = 5;
+  shot.angle_deg = 45;
+  const json scene = real_shot_scene(whipple, shot);
+  EXPECT_EQ(scene["projectile"]["obliquity_deg"], 45);
+  EXPECT_EQ(scene["formulation"], "3d");
+  const Scene s = scene_from_json(scene, "shot");
+  EXPECT_EQ(s.formulation, Formulation::three_d);
+  shot.angle_deg = 0;
+  EXPECT_FALSE(real_shot_scene(whipple, shot)["projectile"].contains("obliquity_deg"));
 }
 
 // A stored campaign is resumed only by the solver build that made its steps (campaign/run_key.hpp):
