@@ -36,6 +36,7 @@ const char* const usage =
     "                 [--max-run-cost N] [--max-campaign-cost N] [--max-run-memory-mb MB]\n"
     "       hvi validate piekutowski [--jobs N] [--out DIR] [--set key.path=value ...] [--json]\n"
     "       hvi validate whipple [--jobs N] [--limit K] [--every M] [--db FILE] [--out DIR] [--set ...] [--json]\n"
+    "                            [--oblique]\n"
     "       hvi study convergence|sweep|critical|stability|report ... (hvi study --help)\n"
     "       hvi --version | help\n"
     "\n"

@@ -26,7 +26,9 @@ const char* const validate_whipple_help =
     "optionally only the first K (--limit K) or every M-th (--every M), with --set overrides on every\n"
     "shot; runs are stored in and reused from --db FILE when given. Prints and writes DIR/whipple.json\n"
     "and DIR/whipple.md (default DIR out/validate/whipple): per shot the experiment, our outcome\n"
-    "and the equation's, and the hit rates of both.\n";
+    "and the equation's, and the hit rates of both. --oblique runs the 24 oblique shots of\n"
+    "reference/whipple_oblique_dev.csv (30-75 degrees) instead, in 3D (issue 15), beside the\n"
+    "equation's obliquity form; a 3D shot at the validation's mesh takes an hour or more.\n";
 
 namespace {
 
@@ -41,7 +43,7 @@ int command_validate_whipple(const std::vector<std::string>& args) {
   int jobs = 0, limit = 0, every = 1;
   std::string out_dir = "out/validate/whipple", db;
   std::vector<std::string> overrides;
-  bool as_json = false;
+  bool as_json = false, oblique = false;
   std::vector<RealShot> shots;
   json base;
   try {
@@ -54,9 +56,10 @@ int command_validate_whipple(const std::vector<std::string>& args) {
       else if (o.is("--db")) db = o.value();
       else if (o.is("--set")) overrides.push_back(o.value());
       else if (o.is("--json")) as_json = true;
+      else if (o.is("--oblique")) oblique = true;
       else o.unknown();
     }
-    const fs::path csv = reference_dir() / "whipple_experiments_dev.csv";
+    const fs::path csv = reference_dir() / (oblique ? "whipple_oblique_dev.csv" : "whipple_experiments_dev.csv");
     if (!fs::exists(csv)) throw ConfigError(csv.string(), "reference file not found (set HVI_REFERENCE_DIR)");
     shots = select_real_shots(load_real_shots(csv.string()), every, limit);
     base = resolved_scene_json(config_dir() + "/scenes/whipple.json", overrides);
