@@ -1,12 +1,12 @@
 #pragma once
-// The 3D formulation's run (issue 15, first slice): hexahedra with one-point integration and
-// hourglass control, the axisymmetric path's materials, EOS, viscosity, time-step control and
-// energy accounting, node-to-face penalty contact between parts (penalty_contact_3d.hpp),
-// symmetry planes and rigid walls as velocity constraints, the failure criteria with their
-// regularised damage (failure_check_3d.hpp) and conversion to DES spheres (conversion_3d.hpp)
-// with their contact (particle_contact_3d.hpp). Not yet here: SPH particles, measurements,
-// outcome and output;
-// a 3D scene is built in code (tests) until the scene format gains `formulation`.
+// The 3D formulation's cycle (issue 15): hexahedra with one-point integration and hourglass
+// control, the axisymmetric path's materials, EOS, viscosity, time-step control and energy
+// accounting, node-to-face penalty contact between parts (penalty_contact_3d.hpp), symmetry
+// planes and rigid walls as velocity constraints, the failure criteria with their regularised
+// damage (failure_check_3d.hpp) and conversion to DES spheres (conversion_3d.hpp) with their
+// contact (particle_contact_3d.hpp). A Scene3 comes from a scene (scene_3d.hpp) or from code
+// (tests); run_3d.hpp runs a scene through it with its measurements and outcome. Not here yet:
+// SPH particles, dormant parts, field output.
 #include <array>
 #include <chrono>
 #include <memory>

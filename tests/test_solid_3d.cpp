@@ -1,6 +1,7 @@
-// The 3D formulation in motion (issue 15, first slice): an elastic wave against its closed form,
-// a Taylor bar as a quarter model against the axisymmetric solver on the same cells, and a
-// spinning free block for conservation and objectivity.
+// The 3D formulation in motion (issue 15): an elastic wave and flyer plates against their closed
+// forms, a Taylor bar, a sphere on a plate and a hypervelocity impact as quarter models against the
+// axisymmetric solver on the same cells, conservation (a spinning block, an elastic impact, an
+// oblique impact), threads, and the outcome of constructed shield states.
 #include <gtest/gtest.h>
 
 #include <cmath>
