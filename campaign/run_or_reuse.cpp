@@ -30,8 +30,8 @@ NewRun stored_form(const RunDefinition& run, const RunResult& result) {
   return stored;
 }
 
-StoredRun run_or_reuse(RunStore& store, const RunDefinition& run, const std::function<bool()>& cancelled,
-                       bool* reused) {
+StoredRun run_or_reuse(RunStore& store, const RunDefinition& run, const std::function<bool()>& cancelled, bool* reused,
+                       int threads) {
   if (reused) *reused = false;
   if (auto stored = store.find_run(run.key)) {
     if (reused) *reused = true;
@@ -42,6 +42,7 @@ StoredRun run_or_reuse(RunStore& store, const RunDefinition& run, const std::fun
     const Scene scene = scene_from_json(run.scene, run.scene.value("name", "scene"));
     RunOptions options;
     options.cancelled = cancelled;
+    options.threads = threads;
     const RunResult result = hvi::run(scene, options);
     if (result.stop_reason == StopReason::cancelled) {
       StoredRun r;
@@ -66,8 +67,8 @@ StoredRun run_or_reuse(RunStore& store, const RunDefinition& run, const std::fun
 }
 
 StoredRun run_or_reuse(RunStore& store, const json& resolved_scene, const std::function<bool()>& cancelled,
-                       bool* reused) {
-  return run_or_reuse(store, define_run(resolved_scene), cancelled, reused);
+                       bool* reused, int threads) {
+  return run_or_reuse(store, define_run(resolved_scene), cancelled, reused, threads);
 }
 
 }  // namespace hvi

@@ -18,11 +18,12 @@ NewRun stored_form(const RunDefinition& run, const RunResult& result);
 
 // Runs one scene, or returns the stored run with its key. `cancelled` as in RunOptions; a cancelled
 // run is not stored and comes back with status "error", stop_reason "cancelled" and id 0.
+// `threads`: RunOptions::threads (a 3D run's element loops; the result does not depend on it).
 StoredRun run_or_reuse(RunStore& store, const RunDefinition& run, const std::function<bool()>& cancelled = {},
-                       bool* reused = nullptr);
+                       bool* reused = nullptr, int threads = 1);
 
 // The same for a resolved scene: define_run, then run_or_reuse.
 StoredRun run_or_reuse(RunStore& store, const nlohmann::json& resolved_scene,
-                       const std::function<bool()>& cancelled = {}, bool* reused = nullptr);
+                       const std::function<bool()>& cancelled = {}, bool* reused = nullptr, int threads = 1);
 
 }  // namespace hvi
