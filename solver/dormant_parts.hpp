@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "stores.hpp"
+#include "stores_3d.hpp"
 
 namespace hvi {
 
@@ -14,6 +15,9 @@ class DormantParts {
   // Candidates: parts whose every node is at rest (the initial stress is zero everywhere). With
   // enabled false no part is ever dormant.
   void init(bool enabled, const NodeStore& nodes, int num_parts);
+  // The same in 3D (issue 15): the parts' boxes in (r, z) about the z axis, r = sqrt(x^2 + y^2), a
+  // bound that never misses material within reach.
+  void init(bool enabled, const NodeStore3& nodes, int num_parts);
 
   bool any() const { return count_ > 0; }
   bool asleep(int part) const { return flags_[part] != 0; }
@@ -23,8 +27,14 @@ class DormantParts {
   // dt_first (the step cap), plus two elements, so a part is awake (integrated, its surfaces
   // loaded) well before any contact force can act on it.
   std::vector<int> wake(const NodeStore& nodes, const ParticleStore& particles, double dt_first, double mesh_size);
+  std::vector<int> wake(const NodeStore3& nodes, const ParticleStore3& particles, double dt_first, double mesh_size);
 
  private:
+  // The two formulations through their (r, z, speed) views (dormant_parts.cpp).
+  template <class NodeView>
+  void init_from(bool enabled, const NodeView& nodes, int num_parts);
+  template <class NodeView, class ParticleView>
+  std::vector<int> wake_from(const NodeView& nodes, const ParticleView& particles, double dt_first, double mesh_size);
   struct Box {
     double r0, r1, z0, z1;
   };

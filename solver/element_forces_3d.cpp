@@ -11,10 +11,11 @@ void calc_forces_for_hexes(State3& s, const HourglassParams& hourglass) {
   NodeStore3& nodes = s.nodes;
   const int ne = elems.size();
   double* slots = s.slot_force.data();
+  const bool any_dormant = s.dormant.any();
 #pragma omp parallel for schedule(static) num_threads(s.threads) if (s.threads > 1)
   for (int e = 0; e < ne; ++e) {
     double* out = slots + 48 * static_cast<std::size_t>(e);
-    if (!elems.alive[e]) {
+    if (!elems.alive[e] || (any_dormant && s.dormant.asleep(elems.part[e]))) {
       for (int k = 0; k < 48; ++k) out[k] = 0.0;
       continue;
     }

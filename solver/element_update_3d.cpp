@@ -48,9 +48,15 @@ ElementUpdate update_hexes(State3& s, const ElementUpdateParams& params, double 
     counted[e] = 1;
     s.element_energy[e] = energy;
   };
+  const bool any_dormant = s.dormant.any();
+  std::vector<std::uint8_t> asleep(ne, 0);
 #pragma omp parallel for schedule(static) num_threads(s.threads) if (s.threads > 1)
   for (int e = 0; e < ne; ++e) {
     if (!elems.alive[e]) continue;
+    if (any_dormant && s.dormant.asleep(elems.part[e])) {  // at rest, unstressed: nothing changes
+      asleep[e] = 1;
+      continue;
+    }
     const auto& nd = elems.nodes[e];
     const PartModel& model = params.models[elems.part[e]];
     double x[8], y[8], z[8], xh[8], yh[8], zh[8], vx[8], vy[8], vz[8];
@@ -137,6 +143,7 @@ ElementUpdate update_hexes(State3& s, const ElementUpdateParams& params, double 
   double dt_min = std::numeric_limits<double>::max();
   double internal = 0;
   for (int e = 0; e < ne; ++e) {
+    if (elems.alive[e]) (asleep[e] ? s.skipped_element_cycles : s.element_cycles) += 1;
     if (counted[e]) internal += s.element_energy[e];
     if (cause[e] >= 0) failed.add(e, FailureMode::none, static_cast<ConversionCause>(cause[e]));
     dt_min = std::min(dt_min, s.element_dt[e]);

@@ -37,6 +37,7 @@ void FailureCheck3::run(State3& s, FailedElements& failed) {
   for (const FailedElements::Entry& entry : failed.entries()) listed_[entry.element] = 1;
   for (int e = 0; e < elems.size(); ++e) {
     if (!elems.alive[e] || listed_[e]) continue;
+    if (s.dormant.any() && s.dormant.asleep(elems.part[e])) continue;
     const double damage = average_.averages(e) ? average_.mean(elems.damage, e) : elems.damage[e];
     const auto mode = element_failure(models_[elems.part[e]], damage, elems.volume0[e] / elems.volume[e],
                                       elems.temperature[e], elems.pressure[e], molten_once_released_);

@@ -6,8 +6,10 @@ void advance_nodes_3d(State3& s, double dt_kick, double dt) {
   NodeStore3& nodes = s.nodes;
   const int nn = nodes.size();
   double ke = 0, px = 0, py = 0, pz = 0, whg = 0, wc = 0;
+  const bool any_dormant = s.dormant.any();
   for (int n = 0; n < nn; ++n) {
     if (!(nodes.mass[n] > 0.0)) continue;
+    if (any_dormant && s.dormant.asleep(nodes.part[n])) continue;  // at rest, no force: nothing changes
     const double inv_m = 1.0 / nodes.mass[n];
     double vx = nodes.vx[n] + dt_kick * nodes.fx[n] * inv_m;
     double vy = nodes.vy[n] + dt_kick * nodes.fy[n] * inv_m;

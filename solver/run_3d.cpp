@@ -7,6 +7,7 @@
 
 #include "measurements_3d.hpp"
 #include "outcome.hpp"
+#include "printf_string.hpp"
 #include "scene_3d.hpp"
 #include "simulation_3d.hpp"
 
@@ -88,6 +89,10 @@ RunResult run_3d(const Scene& scene, const RunOptions& options) {
     result.warnings.push_back("hourglass energy is " + std::to_string(100 * result.hourglass_fraction).substr(0, 4) +
                               "% of internal energy");
   result.us_per_element_cycle = r.us_per_element_cycle;
+  result.skipped_element_cycles_fraction = r.skipped_element_cycles_fraction;
+  for (const auto& [part, t] : r.woken)
+    result.notes.push_back(scene.parts[part].name +
+                           printf_string(" dormant until t = %.3f us after impact", (t - t_impact) * 1e6));
   // The measurements of a projectile and its (first) plate.
   int projectile = -1, target = -1;
   for (int k = 0; k < static_cast<int>(scene.parts.size()); ++k) {

@@ -130,9 +130,31 @@ void Simulation3::begin() {
   s.tally.momentum = p;
   result_.momentum0 = p;
   result_.initial_energy = s.tally.total();
-  dt_ = dt_first_ = result_.min_dt =
-      std::min(time_step_.cfl_safety * initial_hex_time_step(s, params_.viscosity), contact_->time_step_limit(s.nodes));
+  const double dt_elements = initial_hex_time_step(s, params_.viscosity);
+  dt_ = dt_first_ = result_.min_dt = std::min(time_step_.cfl_safety * dt_elements, contact_->time_step_limit(s.nodes));
   result_.dt_first = dt_first_;
+  // An element whose own step falls below this converts (LS-DYNA's TSMIN; the 2D rule).
+  params_.erosion_dt = scene_.solver.erosion_dt_ratio * dt_elements;
+  // Parts at rest that nothing reaches yet are left out until something does (SPEC §9).
+  reach_size_ = scene_.mesh_size;
+  if (!(reach_size_ > 0.0))
+    for (int e = 0; e < s.elems.size(); ++e) {
+      double x[8], y[8], z[8];
+      for (int i = 0; i < 8; ++i) {
+        x[i] = s.nodes.x[s.elems.nodes[e][i]];
+        y[i] = s.nodes.y[s.elems.nodes[e][i]];
+        z[i] = s.nodes.z[s.elems.nodes[e][i]];
+      }
+      reach_size_ = std::max(reach_size_, hex_length(x, y, z, hex_geometry(x, y, z).volume));
+    }
+  s.dormant.init(scene_.solver.dormant_parts, s.nodes, static_cast<int>(scene_.parts.size()));
+  wake_dormant_parts();
+}
+
+void Simulation3::wake_dormant_parts() {
+  State3& s = state_;
+  if (!s.dormant.any()) return;
+  for (int p : s.dormant.wake(s.nodes, s.particles, dt_first_, reach_size_)) result_.woken.push_back({p, s.t});
 }
 
 bool Simulation3::stop(std::string reason) {
@@ -155,6 +177,7 @@ bool Simulation3::step() {
   dt_last_ = dt;
   s.t += dt;
   ++result_.steps;
+  wake_dormant_parts();
   const ElementUpdate update = update_hexes(s, params_, dt, failed_);
   if (!update.ok()) return stop(update.error);
   if (params_.failure) failure_check_.run(s, failed_);
@@ -184,6 +207,8 @@ RunResult3 Simulation3::finish() {
                              : 0.0;
   result_.momentum = s.tally.momentum;
   result_.particles = s.particles.size();
+  const double all_cycles = s.element_cycles + s.skipped_element_cycles;
+  result_.skipped_element_cycles_fraction = all_cycles > 0 ? s.skipped_element_cycles / all_cycles : 0.0;
   result_.converted = s.converted;
   result_.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
   if (result_.steps > 0 && s.elems.size() > 0)

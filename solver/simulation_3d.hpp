@@ -46,6 +46,7 @@ struct Scene3 {
   // contact_closing_fraction, energy_error_limit, dt_collapse_ratio, max_steps
   SolverSpec solver;
   double end_time = 0;  // s
+  double mesh_size = 0;  // m, for the dormant parts' reach (0: the largest element's length)
 };
 
 struct RunResult3 {
@@ -61,6 +62,8 @@ struct RunResult3 {
   // steps whose size each constraint set (StepLimiter order: element, solid contact, particle
   // contact, SPH): what the run's cost went to
   std::array<long, 4> steps_limited_by{};
+  double skipped_element_cycles_fraction = 0;  // element updates left out (dormant parts) / all
+  std::vector<std::pair<int, double>> woken;  // (part, time) each dormant part woke
   double wall_s = 0, us_per_element_cycle = 0;
 };
 
@@ -77,6 +80,7 @@ class Simulation3 {
 
  private:
   bool stop(std::string reason);
+  void wake_dormant_parts();
   Scene3 scene_;
   HourglassParams hourglass_;
   ElementUpdateParams params_;
@@ -88,7 +92,7 @@ class Simulation3 {
   FailedElements failed_;
   bool mirror_x_ = false, mirror_y_ = false;  // symmetry planes the particles turn at
   RunResult3 result_;
-  double dt_ = 0, dt_first_ = 0, dt_last_ = 0;
+  double dt_ = 0, dt_first_ = 0, dt_last_ = 0, reach_size_ = 0;
   std::chrono::steady_clock::time_point wall_start_;
 };
 
