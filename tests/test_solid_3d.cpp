@@ -151,11 +151,12 @@ TEST(Solid3D, TaylorBarQuarterModelMatchesTheAxisymmetricBar) {
   }
   std::printf(
       "Taylor bar: final length %.3f mm (axisymmetric %.3f, %+.2f%%), foot radius %.3f mm (%.3f, %+.2f%%); "
-      "3D energy error %.2e (2D %.2e), hourglass %.2f%% of the initial energy, %d hexes, %ld steps, "
+      "3D energy error %.2e (2D %.2e), hourglass %.2f%% of the initial energy (2D %.2f%%), %d hexes, %ld steps, "
       "%.2f s, %.3f us per element cycle (2D %.3f)\n",
       length3 * 1e3, length2 * 1e3, 100 * (length3 / length2 - 1), foot3 * 1e3, foot2 * 1e3, 100 * (foot3 / foot2 - 1),
-      r3.energy_error, r2.energy_error, 100 * r3.hourglass_energy / r3.initial_energy, sim3.state().elems.size(),
-      r3.steps, r3.wall_s, r3.us_per_element_cycle, r2.us_per_element_cycle);
+      r3.energy_error, r2.energy_error, 100 * r3.hourglass_energy / r3.initial_energy,
+      100 * r2.final_energy.hourglass / r2.initial_energy.total(), sim3.state().elems.size(), r3.steps, r3.wall_s,
+      r3.us_per_element_cycle, r2.us_per_element_cycle);
   EXPECT_LT(length2, 0.95 * L);  // it did deform plastically
   EXPECT_NEAR(length3, length2, 0.02 * length2);
   EXPECT_NEAR(foot3, foot2, 0.05 * foot2);
