@@ -1,6 +1,7 @@
 #include "measurements_3d.hpp"
 
 #include "measurements.hpp"
+#include "outcome.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,8 +10,8 @@
 
 namespace hvi {
 
-Measurements3 measure_3d(const State3& s, int projectile, int target, const std::array<double, 3>& direction,
-                         double axis_x) {
+Measurements3 measure_3d(const Scene& scene, const State3& s, int projectile, int target,
+                         const std::array<double, 3>& direction) {
   // direction: the impact velocity; its length is the impact speed
   Measurements3 m;
   const NodeStore3& nodes = s.nodes;
@@ -46,35 +47,11 @@ Measurements3 measure_3d(const State3& s, int projectile, int target, const std:
   if (initial_mass > 0) m.converted_pct = 100.0 * particle_mass / initial_mass;
 
   if (target >= 0) {
-    // The plate's body: live elements reached from the held rim through shared nodes.
-    std::vector<std::vector<int>> elems_of(nodes.size());
-    for (int e = 0; e < elems.size(); ++e)
-      if (elems.alive[e] && elems.part[e] == target)
-        for (int n : elems.nodes[e]) elems_of[n].push_back(e);
-    std::vector<char> body(elems.size(), 0), seen(nodes.size(), 0);
-    std::vector<int> stack;
-    for (int n = 0; n < nodes.size(); ++n)
-      if (nodes.part[n] == target && (nodes.constraint[n] & kFixZ) && !elems_of[n].empty()) {
-        seen[n] = 1;
-        stack.push_back(n);
-      }
-    while (!stack.empty()) {
-      const int n = stack.back();
-      stack.pop_back();
-      for (int e : elems_of[n]) {
-        if (body[e]) continue;
-        body[e] = 1;
-        for (int k : elems.nodes[e])
-          if (!seen[k]) {
-            seen[k] = 1;
-            stack.push_back(k);
-          }
-      }
-    }
+    const std::vector<char> body = plate_body(scene, s, target);
     double r_min = std::numeric_limits<double>::max();
     for (int e = 0; e < elems.size(); ++e)
       if (body[e])
-        for (int n : elems.nodes[e]) r_min = std::min(r_min, std::hypot(nodes.x[n] - axis_x, nodes.y[n]));
+        for (int n : elems.nodes[e]) r_min = std::min(r_min, std::hypot(nodes.x[n], nodes.y[n]));
     if (r_min < std::numeric_limits<double>::max()) m.hole_diameter_mm = 2e3 * r_min;
   }
   return m;

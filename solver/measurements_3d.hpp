@@ -3,9 +3,10 @@
 // velocity along the impact direction of the leading half of the projectile's mass, elements and
 // particles, ordered by their advance along it), the centre-of-mass velocity, the hole diameter
 // (twice the smallest distance from the impact axis, the plate normal through the first contact
-// point, to the plate's remaining body: its live elements connected through shared nodes to its
-// held rim) and the share of the projectile converted. A quarter or half model's material stands
+// point, to the plate's remaining body: outcome.hpp's plate_body, as in 2D) and the share of the
+// projectile converted. A quarter or half model's material stands
 // for its mirror images: the means and the hole are the whole body's.
+#include "scene.hpp"
 #include "simulation_3d.hpp"
 
 namespace hvi {
@@ -16,9 +17,9 @@ struct Measurements3 {
   double converted_pct = 0;
 };
 
-// projectile, target: part indices; impact_velocity: the projectile's initial velocity (its
-// direction and speed are the measure); axis_x: where the impact axis crosses the plane y = 0.
-Measurements3 measure_3d(const State3& s, int projectile, int target, const std::array<double, 3>& impact_velocity,
-                         double axis_x = 0.0);
+// projectile, target: part indices of `scene`; impact_velocity: the projectile's initial velocity
+// (its direction and speed are the measure).
+Measurements3 measure_3d(const Scene& scene, const State3& s, int projectile, int target,
+                         const std::array<double, 3>& impact_velocity);
 
 }  // namespace hvi

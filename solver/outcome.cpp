@@ -365,6 +365,10 @@ std::vector<char> plate_body(const Scene& scene, const State& s, int part) {
   return plate_body_of(scene, AxisymmetricView{s}, part);
 }
 
+std::vector<char> plate_body(const Scene& scene, const State3& s, int part) {
+  return plate_body_of(scene, View3{s}, part);
+}
+
 OutcomeMonitor::OutcomeMonitor(const Scene& scene, const State&) : scene_(scene) {
   wall_ = part_index(scene, scene.classify.wall);
   if (wall_ >= 0) rear_z0_ = scene.parts[wall_].front_z - scene.parts[wall_].thickness;

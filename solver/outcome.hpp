@@ -15,6 +15,8 @@ namespace hvi {
 // Live elements of `part` connected through shared nodes to its outer edge (r >= 0.999 radius):
 // "the plate", as opposed to fragments that came loose. One flag per element.
 std::vector<char> plate_body(const Scene& scene, const State& s, int part);
+// The same in 3D, r = sqrt(x^2 + y^2) about the impact axis (issue 15).
+std::vector<char> plate_body(const Scene& scene, const State3& s, int part);
 
 class OutcomeMonitor {
  public:

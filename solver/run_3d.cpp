@@ -103,7 +103,7 @@ RunResult run_3d(const Scene& scene, const RunOptions& options) {
     const PartSpec& p = scene.parts[projectile];
     const double v = std::abs(p.velocity_z);
     const Measurements3 m =
-        measure_3d(s, projectile, target, {v * std::sin(p.obliquity), 0.0, -v * std::cos(p.obliquity)});
+        measure_3d(scene, s, projectile, target, {v * std::sin(p.obliquity), 0.0, -v * std::cos(p.obliquity)});
     result.measurements.residual_velocity_pct = m.residual_velocity_pct;
     result.measurements.com_velocity_pct = m.com_velocity_pct;
     if (target >= 0) result.measurements.hole_diameter_mm = m.hole_diameter_mm;

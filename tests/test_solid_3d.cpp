@@ -345,7 +345,7 @@ TEST(Solid3D, HypervelocityImpactQuarterModelMatchesTheAxisymmetricRun) {
   Simulation3 sim3(scene_3d(scene));
   const RunResult3 r3 = sim3.run();
   ASSERT_TRUE(r3.ok) << r3.error;
-  const Measurements3 m3 = measure_3d(sim3.state(), 0, 1, {0, 0, scene.parts[0].velocity_z});
+  const Measurements3 m3 = measure_3d(scene, sim3.state(), 0, 1, {0, 0, scene.parts[0].velocity_z});
   ASSERT_TRUE(r2.measurements.residual_velocity_pct && r2.measurements.com_velocity_pct &&
               r2.measurements.hole_diameter_mm && r2.measurements.converted_pct);
   const double v2 = *r2.measurements.residual_velocity_pct, com2 = *r2.measurements.com_velocity_pct,
