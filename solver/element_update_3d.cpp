@@ -14,16 +14,6 @@
 
 namespace hvi {
 
-namespace {
-void gather(const NodeStore3& nodes, const std::array<int, 8>& nd, double x[8], double y[8], double z[8]) {
-  for (int i = 0; i < 8; ++i) {
-    x[i] = nodes.x[nd[i]];
-    y[i] = nodes.y[nd[i]];
-    z[i] = nodes.z[nd[i]];
-  }
-}
-}  // namespace
-
 ElementUpdate update_hexes(State3& s, const ElementUpdateParams& params, double dt, FailedElements& failed) {
   const NodeStore3& nodes = s.nodes;
   HexElementStore& elems = s.elems;
@@ -60,7 +50,7 @@ ElementUpdate update_hexes(State3& s, const ElementUpdateParams& params, double 
     const auto& nd = elems.nodes[e];
     const PartModel& model = params.models[elems.part[e]];
     double x[8], y[8], z[8], xh[8], yh[8], zh[8], vx[8], vy[8], vz[8];
-    gather(nodes, nd, x, y, z);
+    hex_positions(nodes, nd, x, y, z);
     for (int i = 0; i < 8; ++i) {
       vx[i] = nodes.vx[nd[i]];
       vy[i] = nodes.vy[nd[i]];
@@ -157,7 +147,7 @@ double initial_hex_time_step(const State3& s, const ViscosityParams& viscosity) 
   double dt_min = std::numeric_limits<double>::max();
   for (int e = 0; e < s.elems.size(); ++e) {
     double x[8], y[8], z[8];
-    gather(s.nodes, s.elems.nodes[e], x, y, z);
+    hex_positions(s.nodes, s.elems.nodes[e], x, y, z);
     const HexGeometry g = hex_geometry(x, y, z);
     dt_min = std::min(dt_min, element_time_step(viscosity, hex_length(x, y, z, g.volume), s.elems.sound_speed[e], 0.0));
   }

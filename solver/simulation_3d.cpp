@@ -52,11 +52,7 @@ State3 initial_state_3d(const Scene3& scene, const std::vector<PartModel>& model
     elems.part[e] = mesh.elem_part[e];
     const PartModel& m = models[elems.part[e]];
     double x[8], y[8], z[8];
-    for (int i = 0; i < 8; ++i) {
-      x[i] = nodes.x[mesh.hexes[e][i]];
-      y[i] = nodes.y[mesh.hexes[e][i]];
-      z[i] = nodes.z[mesh.hexes[e][i]];
-    }
+    hex_positions(nodes, mesh.hexes[e], x, y, z);
     const HexGeometry g = hex_geometry(x, y, z);
     if (!(g.volume > 0.0) || !hex_corners_positive(x, y, z))
       throw std::runtime_error("hexahedral mesher produced an inverted element");
@@ -140,11 +136,7 @@ void Simulation3::begin() {
   if (!(reach_size_ > 0.0))
     for (int e = 0; e < s.elems.size(); ++e) {
       double x[8], y[8], z[8];
-      for (int i = 0; i < 8; ++i) {
-        x[i] = s.nodes.x[s.elems.nodes[e][i]];
-        y[i] = s.nodes.y[s.elems.nodes[e][i]];
-        z[i] = s.nodes.z[s.elems.nodes[e][i]];
-      }
+      hex_positions(s.nodes, s.elems.nodes[e], x, y, z);
       reach_size_ = std::max(reach_size_, hex_length(x, y, z, hex_geometry(x, y, z).volume));
     }
   s.dormant.init(scene_.solver.dormant_parts, s.nodes, static_cast<int>(scene_.parts.size()));

@@ -57,6 +57,16 @@ struct HexElementStore {
   }
 };
 
+// The current positions of a hexahedron's eight nodes.
+inline void hex_positions(const NodeStore3& nodes, const std::array<int, 8>& nd, double x[8], double y[8],
+                          double z[8]) {
+  for (int i = 0; i < 8; ++i) {
+    x[i] = nodes.x[nd[i]];
+    y[i] = nodes.y[nd[i]];
+    z[i] = nodes.z[nd[i]];
+  }
+}
+
 inline DeviatoricState3 deviatoric_state_of(const HexElementStore& e, int i) {
   return {e.s_xx[i], e.s_yy[i], e.s_zz[i], e.s_xy[i], e.s_yz[i], e.s_zx[i], e.plastic_strain[i], e.temperature[i]};
 }
