@@ -42,13 +42,6 @@ int nearest_node(const NodeStore3& nodes, double x, double y, double z) {
   return best;
 }
 
-double crossing_time(const std::vector<double>& t, const std::vector<double>& v, double level) {
-  for (std::size_t i = 1; i < t.size(); ++i)
-    if ((v[i - 1] - level) * (v[i] - level) <= 0 && v[i] != v[i - 1])
-      return t[i - 1] + (level - v[i - 1]) / (v[i] - v[i - 1]) * (t[i] - t[i - 1]);
-  return -1;
-}
-
 }  // namespace
 
 // A laterally confined elastic column (uniaxial strain) moving at -V stops against a rigid wall
@@ -77,7 +70,7 @@ TEST(Solid3D, ConfinedColumnWaveSpeedAndStress) {
   ASSERT_TRUE(r.ok) << r.error;
   const Material m = test::aa6061();
   const double c_l = std::sqrt((m.bulk_modulus() + 4.0 / 3.0 * m.shear_modulus()) / m.density);
-  const double t1 = crossing_time(t, v_lower, -0.5 * v), t2 = crossing_time(t, v_upper, -0.5 * v);
+  const double t1 = test::crossing_time(t, v_lower, -0.5 * v), t2 = test::crossing_time(t, v_upper, -0.5 * v);
   ASSERT_GT(t1, 0);
   ASSERT_GT(t2, t1);
   const double measured = 25e-3 / (t2 - t1);

@@ -29,6 +29,14 @@ inline std::vector<double> downward_zero_crossings(const std::vector<double>& t,
   return crossings;
 }
 
+// First time a sampled signal v(t) reaches `level` (linear interpolation between samples), or -1.
+inline double crossing_time(const std::vector<double>& t, const std::vector<double>& v, double level) {
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if ((v[i - 1] - level) * (v[i] - level) <= 0 && v[i] != v[i - 1])
+      return t[i - 1] + (level - v[i - 1]) / (v[i] - v[i - 1]) * (t[i] - t[i - 1]);
+  return -1;
+}
+
 inline PartSpec block(const std::string& name, double r0_mm, double r1_mm, double z0_mm, double z1_mm, int cells_r,
                       int cells_z, EosKind eos, StrengthKind strength) {
   PartSpec p;

@@ -27,14 +27,6 @@ int nearest_node(const NodeStore& nodes, double r, double z) {
   return best;
 }
 
-// First time the signal reaches `level` (linear interpolation between samples).
-double crossing_time(const std::vector<double>& t, const std::vector<double>& v, double level) {
-  for (std::size_t i = 1; i < t.size(); ++i)
-    if ((v[i - 1] - level) * (v[i] - level) <= 0 && v[i] != v[i - 1])
-      return t[i - 1] + (level - v[i - 1]) / (v[i] - v[i - 1]) * (t[i] - t[i - 1]);
-  return -1;
-}
-
 double longitudinal_wave_speed(const Material& m) {
   return std::sqrt((m.bulk_modulus() + 4.0 / 3.0 * m.shear_modulus()) / m.density);
 }
@@ -65,7 +57,7 @@ TEST(Verification, ConfinedColumnWaveSpeed) {
   const RunResult r = sim.finish();
   ASSERT_EQ(r.status, RunStatus::ok) << r.error;
   const double up = 10.0;  // symmetric elastic impact: half the flyer speed
-  const double t1 = crossing_time(t, v_upper, 0.5 * up), t2 = crossing_time(t, v_lower, 0.5 * up);
+  const double t1 = test::crossing_time(t, v_upper, 0.5 * up), t2 = test::crossing_time(t, v_lower, 0.5 * up);
   ASSERT_GT(t1, 0);
   ASSERT_GT(t2, t1);
   const double c_l = longitudinal_wave_speed(test::aa6061());
