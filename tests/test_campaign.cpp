@@ -367,17 +367,25 @@ TEST(CampaignEndToEnd, MeshCheckRerunsTheBracketEndsAtHalfTheShieldMesh) {
 
 // Real shots: the shield mesh is the scene's for every shot, refined (once, from the bumper's
 // thickness) only where the bumper would get fewer than 3 elements; the projectile by the rule.
-TEST(RealShots, ShieldMeshFollowsTheBumperNotTheDiameter) {
-  const json whipple = load_json_file(source_dir + "/configs/scenes/whipple.json");
+namespace {
+// An aluminium shot on a Whipple shield of the given bumper, standoff and wall.
+RealShot aluminium_shot(double velocity_km_s, double bumper_mm, double standoff_mm, double wall_mm) {
   RealShot shot;
   shot.source = "test";
   shot.shot_id = "1";
   shot.projectile_material = "aa6061-t6";
   shot.projectile_density_g_cm3 = 2.7;
-  shot.velocity_km_s = 7;
-  shot.standoff_mm = 100;
-  shot.wall_thickness_mm = 3.2;
-  shot.bumper_thickness_mm = 1.2;
+  shot.velocity_km_s = velocity_km_s;
+  shot.standoff_mm = standoff_mm;
+  shot.wall_thickness_mm = wall_mm;
+  shot.bumper_thickness_mm = bumper_mm;
+  return shot;
+}
+}  // namespace
+
+TEST(RealShots, ShieldMeshFollowsTheBumperNotTheDiameter) {
+  const json whipple = load_json_file(source_dir + "/configs/scenes/whipple.json");
+  RealShot shot = aluminium_shot(7, 1.2, 100, 3.2);
   for (const double d : {0.8, 4.0}) {
     shot.diameter_mm = d;
     const json scene = real_shot_scene(whipple, shot);
@@ -396,15 +404,7 @@ TEST(RealShots, ShieldMeshFollowsTheBumperNotTheDiameter) {
 // An oblique real shot becomes a 3D scene at the shot's angle (issue 15).
 TEST(RealShots, AnObliqueShotRunsIn3D) {
   const json whipple = load_json_file(source_dir + "/configs/scenes/whipple.json");
-  RealShot shot;
-  shot.source = "test";
-  shot.shot_id = "1";
-  shot.projectile_material = "aa6061-t6";
-  shot.projectile_density_g_cm3 = 2.7;
-  shot.velocity_km_s = 5;
-  shot.standoff_mm = 60;
-  shot.wall_thickness_mm = 0.8;
-  shot.bumper_thickness_mm = 0.8;
+  RealShot shot = aluminium_shot(5, 0.8, 60, 0.8);
   shot.diameter_mm = 5;
   shot.angle_deg = 45;
   const json scene = real_shot_scene(whipple, shot);
