@@ -75,6 +75,7 @@ State initial_state(const Scene& scene, const std::vector<PartModel>& models) {
   pc.damping_ratio = sp.particle_damping;
   pc.closing_fraction = sp.contact_closing_fraction;
   pc.particle_pairs = sp.particle_kind == ParticleKind::des;
+  pc.mass_weighted_face_load = sp.face_load_split == FaceLoadSplit::mass;
   s.particle_contact = std::make_unique<ParticleContact>(pc);
   return s;
 }

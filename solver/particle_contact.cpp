@@ -230,7 +230,15 @@ int ParticleContact::particle_faces(ParticleStore& P, NodeStore& nodes, const Pe
       const double len = std::sqrt(len2);
       const double out_r = tz / len, out_z = -tr / len;
       const double signed_gap = dr * out_r + dz * out_z;  // centre's distance outside the face
-      const double wa = 1.0 - xi, wb = xi;
+      const double na = 1.0 - xi, nb = xi;  // the linear shape functions at the contact point
+      double wa = na, wb = nb;  // the nodes' shares of the force (see ParticleContactParams)
+      if (params_.mass_weighted_face_load) {
+        const double ma = na * nodes.mass[a], mb = nb * nodes.mass[b];
+        if (ma + mb > 0) {
+          wa = ma / (ma + mb);
+          wb = mb / (ma + mb);
+        }
+      }
       const double vr_face = wa * nodes.vr[a] + wb * nodes.vr[b], vz_face = wa * nodes.vz[a] + wb * nodes.vz[b];
       const double vr = P.vr[i] - vr_face, vz = P.vz[i] - vz_face;
       // The particle's centre must be on the outer side of the face. (Pushing out centres found
@@ -269,7 +277,7 @@ int ParticleContact::particle_faces(ParticleStore& P, NodeStore& nodes, const Pe
                                 params_.closing_fraction * P.nominal_radius[i] / closing});
         continue;
       }
-      const double m_face = wa * nodes.mass[a] + wb * nodes.mass[b];
+      const double m_face = na * nodes.mass[a] + nb * nodes.mass[b];
       if (m_face <= 0) continue;
       double overlap = P.radius[i] - d;
       const double excess = overlap - earned_overlap(i, -(vr * nr + vz * nz), dt);

@@ -30,6 +30,11 @@ struct ParticleContactParams {
   // particle, and SPH particles interact with each other as a continuum (sph_coupling.hpp), not
   // through contact; their contact with the element faces stays.
   bool particle_pairs = true;
+  // SolverSpec::face_load_split "mass": a particle's force on a face goes to its nodes a and b in
+  // the ratio N_a m_a : N_b m_b (N the linear shape functions at the contact point), and the face
+  // point the particle meets moves with the same weights, so the contact's power is the work the
+  // nodes receive. Either way the force on the nodes sums to the particle's: momentum is exact.
+  bool mass_weighted_face_load = false;
 };
 
 class ParticleContact {

@@ -59,6 +59,13 @@ enum class ParticleKind { des, sph };
 // released (p <= 0), which a DES ring needs because it carries no pressure.
 enum class MoltenConversion { released, at_criterion };
 
+// How a particle's contact force on an element face is shared by the face's two nodes
+// (docs/solver.md "Particles and their contact"): by the linear shape functions at the contact
+// point, or by shape function times nodal mass, so that the two nodes accelerate in proportion
+// to their shape functions whatever their masses (a light axis node then is not driven ahead of
+// its neighbour).
+enum class FaceLoadSplit { shape, mass };
+
 struct SolverSpec {
   double cfl_safety = 0.67;  // f in dt = f * min dt_e (SPEC §1, f <= 0.9)
   double bulk_viscosity_quadratic = 1.5;
@@ -80,6 +87,7 @@ struct SolverSpec {
   // Read with the particle kind's default: released with DES rings, at the criterion with SPH
   // (its particles carry the pressure on; docs/solver.md "Molten elements convert once released").
   MoltenConversion molten_conversion = MoltenConversion::released;
+  FaceLoadSplit face_load_split = FaceLoadSplit::shape;  // axisymmetric path only
   double energy_error_limit = 0.05;  // a run whose energy error exceeds this stops with status error
   double erosion_dt_ratio = 0.05;  // with failure on: an element whose step falls below this fraction of
       // the initial element step converts to a particle

@@ -189,6 +189,8 @@ SolverSpec read_solver(ObjectReader r) {
   s.molten_conversion = r.choice("molten_conversion", molten_default, {"released", "at_criterion"}) == "released"
                             ? MoltenConversion::released
                             : MoltenConversion::at_criterion;
+  s.face_load_split =
+      r.choice("face_load_split", "shape", {"shape", "mass"}) == "mass" ? FaceLoadSplit::mass : FaceLoadSplit::shape;
   s.energy_error_limit = r.number("energy_error_limit", s.energy_error_limit, gt_le(0, 1));
   s.erosion_dt_ratio = r.number("erosion_dt_ratio", s.erosion_dt_ratio, ge_le(0, 0.5));
   s.dt_collapse_ratio = r.number("dt_collapse_ratio", s.dt_collapse_ratio, gt_lt(0, 1));
@@ -344,6 +346,14 @@ Scene scene_from_json(const json& root, const std::string& default_name) {
 
   scene.mesh = read_mesh(r.section("mesh"));
   scene.solver = read_solver(r.section("solver"));
+  if (scene.formulation == Formulation::three_d) {
+    // Axisymmetric-only choices are refused rather than ignored by the 3D path.
+    if (scene.solver.particle_kind == ParticleKind::sph)
+      throw ConfigError("solver.particle_kind",
+                        "\"sph\" debris is axisymmetric only; the 3D formulation has DES spheres");
+    if (scene.solver.face_load_split == FaceLoadSplit::mass)
+      throw ConfigError("solver.face_load_split", "\"mass\" is axisymmetric only");
+  }
   const bool can_impact = has_projectile && has_target;
   // the sphere closes the gap along the plate normal at its normal speed
   const double run_start_us =

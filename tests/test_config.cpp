@@ -324,6 +324,20 @@ TEST(ConfigScene, StructuralRulesEnforced) {
       "projectile.obliquity_deg", "not axisymmetric");
   expect_scene_refused([](json& s) { s["projectile"]["obliquity_deg"] = 85; }, "projectile.obliquity_deg", "");
   expect_scene_refused([](json& s) { s["formulation"] = "2d"; }, "formulation", "");
+  // axisymmetric-only solver choices are refused in 3D, not ignored
+  expect_scene_refused(
+      [](json& s) {
+        s["formulation"] = "3d";
+        s["solver"]["particle_kind"] = "sph";
+      },
+      "solver.particle_kind", "axisymmetric only");
+  expect_scene_refused(
+      [](json& s) {
+        s["formulation"] = "3d";
+        s["solver"]["face_load_split"] = "mass";
+      },
+      "solver.face_load_split", "axisymmetric only");
+  expect_scene_refused([](json& s) { s["solver"]["face_load_split"] = "area"; }, "solver.face_load_split", "");
   expect_scene_refused([](json& s) { s["target"].erase("thickness_mm"); }, "target.thickness_mm", "is required");
   expect_scene_refused(
       [](json& s) {

@@ -200,6 +200,71 @@ TEST(ParticleContact, ParticleBouncesOffAFace) {
   EXPECT_LT(error_at_release, 0.01);
 }
 
+// solver.face_load_split "mass": a particle on the plate's axis face loads the face's two nodes
+// in the ratio N_a m_a : N_b m_b, so their accelerations from it stand as their shape functions,
+// N_a : N_b, although the axis node has a quarter of its neighbour's mass (the volume-weighted
+// lumping); the default split by N alone drives the axis node four times as hard per unit of
+// shape function. Either way the nodes' forces sum to the particle's (momentum exact).
+TEST(ParticleContact, MassWeightedFaceLoadAcceleratesTheFaceNodesByTheirShapeFunctions) {
+  for (FaceLoadSplit split : {FaceLoadSplit::shape, FaceLoadSplit::mass}) {
+    Scene scene = test::blocks_scene("axis bounce", 3.0);
+    auto ball = block("ball", 0.0, 0.125, 0.3, 0.425, 1, 1, EosKind::linear, StrengthKind::elastic);
+    ball.velocity_z = -200.0;
+    auto plate = block("plate", 0.0, 4.0, -1.0, 0.0, 32, 8, EosKind::linear, StrengthKind::elastic);
+    scene.parts = {ball, plate};
+    scene.solver.particle_damping = 0.0;
+    scene.solver.face_load_split = split;
+    scene.solver.energy_error_limit = 1;
+    Simulation sim(scene, {});
+    sim.begin();
+    convert_elements(sim.state(), ConversionParams::from(sim.scene().solver), {0});
+    const NodeStore& n = sim.state().nodes;
+    int a = -1, b = -1;  // the plate's top face on the axis: (0, 0) to (0.125 mm, 0)
+    for (int i = 0; i < n.size(); ++i) {
+      if (std::abs(n.z[i]) > 1e-12) continue;
+      if (std::abs(n.r[i]) < 1e-12) a = i;
+      if (std::abs(n.r[i] - 0.125e-3) < 1e-12) b = i;
+    }
+    ASSERT_GE(a, 0);
+    ASSERT_GE(b, 0);
+    const Totals start = totals(sim);
+    int loaded_steps = 0;
+    double worst = 0, mass_ratio = n.mass[b] / n.mass[a];
+    while (sim.step()) {
+      const ParticleStore& p = sim.state().particles;
+      if (n.fz_contact[a] == 0.0 || n.fz_contact[b] == 0.0) continue;
+      ++loaded_steps;
+      // the contact point: the particle's centre projected on the face (which tilts as it bends)
+      const double tr = n.r[b] - n.r[a], tz = n.z[b] - n.z[a];
+      const double xi = ((p.r[0] - n.r[a]) * tr + (p.z[0] - n.z[a]) * tz) / (tr * tr + tz * tz);
+      // acceleration ratio a_a / a_b from the contact, against N_a / N_b
+      const double ratio = (n.fz_contact[a] / n.mass[a]) / (n.fz_contact[b] / n.mass[b]);
+      const double shape_ratio = (1 - xi) / xi;
+      const double expected = split == FaceLoadSplit::mass ? shape_ratio : shape_ratio * mass_ratio;
+      worst = std::max(worst, std::abs(ratio / expected - 1));
+    }
+    const RunResult r = sim.finish();
+    ASSERT_EQ(r.status, RunStatus::ok) << r.error;
+    std::printf(
+        "%s split: %d loaded steps, node mass ratio %.3f, worst acceleration-ratio error %.2e, energy error %.2e\n",
+        split == FaceLoadSplit::mass ? "mass" : "shape", loaded_steps, mass_ratio, worst, r.energy_error);
+    EXPECT_GT(mass_ratio, 3.0);  // the axis node is the light one
+    EXPECT_GT(loaded_steps, 5);
+    // read one step after the force: the face bends and tilts within the step (1e-2 at most with
+    // the shape split, where the light axis node rings; 2e-3 with the mass split)
+    EXPECT_LT(worst, 0.02);
+    EXPECT_GT(sim.state().particles.vz[0], 50.0);  // it came back up
+    const Totals end = totals(sim);
+    EXPECT_NEAR(end.momentum_z, start.momentum_z, 1e-9 * std::abs(start.momentum_z));
+    // On the axis face the shape split rings the light axis node: the ledger then closes to 4.5%
+    // only (the grid-scale modes of ParticleBouncesOffAFace, four times stronger), the mass split
+    // to 4e-4, as a particle resolved by the faces does away from the axis.
+    if (split == FaceLoadSplit::mass) {
+      EXPECT_LT(r.energy_error, 0.01);
+    }
+  }
+}
+
 // A DES ring that reaches the axis turns at its own smallest radius cbrt(m / (4 rho)), where its
 // section touches the axis (ParticleStore::axis_radius), as an SPH ring does: speed and axial
 // momentum kept. Let through to r = 0 it would be a finite mass on a line; the debris rings of a
