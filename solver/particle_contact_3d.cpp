@@ -135,13 +135,24 @@ void ParticleContact3::build_face_grid(const NodeStore3& nodes, const PenaltyCon
     }
     return false;
   };
+  // Each face's bounding sphere and diagonal in parallel, each into its own slot; the grid's box
+  // (min and max: exact in any order) reduced across threads, the diagonals summed in face order
+  // after the loop, so the cell size is the same to the bit for every thread count.
+  for (int part = 0; part < surfaces.num_parts(); ++part)
+    f_sphere_[part].assign(surfaces.surface(part).faces.size(), {0, 0, 0, -1});
   for (int part = 0; part < surfaces.num_parts(); ++part) {
-    f_sphere_[part].clear();
-    for (const auto& face : surfaces.surface(part).faces) {
-      if (far_from_particles(face)) {
-        f_sphere_[part].push_back({0, 0, 0, -1});
-        continue;
-      }
+    const auto& faces = surfaces.surface(part).faces;
+    const int nf = static_cast<int>(faces.size());
+    std::vector<std::array<double, 4>>& spheres = f_sphere_[part];
+    f_diagonal_.assign(faces.size(), -1.0);
+    double lo0 = lo[0], lo1 = lo[1], lo2 = lo[2], hi0 = hi[0], hi1 = hi[1], hi2 = hi[2];
+#pragma omp parallel for schedule(static) num_threads(threads_) if (threads_ > 1) reduction(min              \
+                                                                                            : lo0, lo1, lo2) \
+    reduction(max                                                                                            \
+              : hi0, hi1, hi2)
+    for (int f = 0; f < nf; ++f) {
+      const auto& face = faces[f];
+      if (far_from_particles(face)) continue;  // stays marked with radius -1
       std::array<double, 4> sphere{0, 0, 0, 0};
       for (int n : face) {
         sphere[0] += 0.25 * nodes.x[n];
@@ -151,18 +162,24 @@ void ParticleContact3::build_face_grid(const NodeStore3& nodes, const PenaltyCon
       for (int n : face)
         sphere[3] =
             std::max(sphere[3], std::hypot(nodes.x[n] - sphere[0], nodes.y[n] - sphere[1], nodes.z[n] - sphere[2]));
-      f_sphere_[part].push_back(sphere);
+      spheres[f] = sphere;
       for (int n : face) {
-        const double x[3] = {nodes.x[n], nodes.y[n], nodes.z[n]};
-        for (int k = 0; k < 3; ++k) {
-          lo[k] = std::min(lo[k], x[k]);
-          hi[k] = std::max(hi[k], x[k]);
-        }
+        lo0 = std::min(lo0, nodes.x[n]);
+        lo1 = std::min(lo1, nodes.y[n]);
+        lo2 = std::min(lo2, nodes.z[n]);
+        hi0 = std::max(hi0, nodes.x[n]);
+        hi1 = std::max(hi1, nodes.y[n]);
+        hi2 = std::max(hi2, nodes.z[n]);
       }
-      total += std::hypot(nodes.x[face[2]] - nodes.x[face[0]], nodes.y[face[2]] - nodes.y[face[0]],
-                          nodes.z[face[2]] - nodes.z[face[0]]);
-      ++count;
+      f_diagonal_[f] = std::hypot(nodes.x[face[2]] - nodes.x[face[0]], nodes.y[face[2]] - nodes.y[face[0]],
+                                  nodes.z[face[2]] - nodes.z[face[0]]);
     }
+    lo[0] = lo0, lo[1] = lo1, lo[2] = lo2, hi[0] = hi0, hi[1] = hi1, hi[2] = hi2;
+    for (int f = 0; f < nf; ++f)
+      if (f_diagonal_[f] >= 0) {
+        total += f_diagonal_[f];
+        ++count;
+      }
   }
   f_start_.assign(1, 0);
   if (count == 0) return;

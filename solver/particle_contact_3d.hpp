@@ -85,6 +85,7 @@ class ParticleContact3 {
   // per part and face: its centroid and the largest distance from it to a corner, so that a
   // sphere out of a face's reach is passed over before the face's four triangles are looked at
   std::vector<std::vector<std::array<double, 4>>> f_sphere_;
+  std::vector<double> f_diagonal_;  // build_face_grid: each near face's diagonal (-1: far), per part
   // What the parallel halves found, per particle, for the ordered halves to add.
   struct PairForce {
     int j;
