@@ -86,7 +86,8 @@ int main(int argc, char** argv) {
                              "mesh.size_mm=1", "time.end_us=25", "output.hdf5=false", "output.pictures=false"});
   const hvi::Scene plate =
       hvi::load_scene(dir + "sphere_on_plate.json", {"formulation=3d", "mesh.size_mm=0.5", "output.hdf5=false"});
-  for (const auto& [name, scene] : {std::pair{"3D Whipple 30 deg, 1 mm", &whipple}, {"3D sphere on plate, 0.5 mm", &plate}}) {
+  for (const auto& [name, scene] :
+       {std::pair{"3D Whipple 30 deg, 1 mm", &whipple}, {"3D sphere on plate, 0.5 mm", &plate}}) {
     hvi::RunResult last;
     report(name, [&](int t) {
       hvi::RunOptions options;
