@@ -81,11 +81,12 @@ int main(int argc, char** argv) {
     report("stream triad (3 x 32 MB)", [&](int t) { stream_loop(t, a, b, c); });
   }
   const std::string dir = std::string(HVI_CONFIG_DIR) + "/scenes/";
-  const hvi::Scene whipple = hvi::load_scene(
-      dir + "whipple.json", {"formulation=3d", "projectile.obliquity_deg=30", "projectile.diameter_mm=6",
-                             "mesh.size_mm=1", "time.end_us=25", "output.hdf5=false", "output.pictures=false"});
-  const hvi::Scene plate =
-      hvi::load_scene(dir + "sphere_on_plate.json", {"formulation=3d", "mesh.size_mm=0.5", "output.hdf5=false"});
+  const hvi::Scene whipple =
+      hvi::load_scene(dir + "whipple.json",
+                      {"formulation=3d", "projectile.obliquity_deg=30", "projectile.diameter_mm=6", "mesh.size_mm=1",
+                       "time.end_us=25", "time.snapshots_us=[]", "output.hdf5=false", "output.pictures=false"});
+  const hvi::Scene plate = hvi::load_scene(dir + "sphere_on_plate.json", {"formulation=3d", "mesh.size_mm=0.5",
+                                                                          "time.snapshots_us=[]", "output.hdf5=false"});
   for (const auto& [name, scene] :
        {std::pair{"3D Whipple 30 deg, 1 mm", &whipple}, {"3D sphere on plate, 0.5 mm", &plate}}) {
     hvi::RunResult last;
