@@ -146,10 +146,10 @@ void ParticleContact3::build_face_grid(const NodeStore3& nodes, const PenaltyCon
     std::vector<std::array<double, 4>>& spheres = f_sphere_[part];
     f_diagonal_.assign(faces.size(), -1.0);
     double lo0 = lo[0], lo1 = lo[1], lo2 = lo[2], hi0 = hi[0], hi1 = hi[1], hi2 = hi[2];
-#pragma omp parallel for schedule(static) num_threads(threads_) if (threads_ > 1) reduction(min              \
-                                                                                            : lo0, lo1, lo2) \
-    reduction(max                                                                                            \
-              : hi0, hi1, hi2)
+    // clang-format off
+#pragma omp parallel for schedule(static) num_threads(threads_) if (threads_ > 1) \
+    reduction(min : lo0, lo1, lo2) reduction(max : hi0, hi1, hi2)
+    // clang-format on
     for (int f = 0; f < nf; ++f) {
       const auto& face = faces[f];
       if (far_from_particles(face)) continue;  // stays marked with radius -1

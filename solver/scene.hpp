@@ -60,7 +60,7 @@ enum class ParticleKind { des, sph };
 enum class MoltenConversion { released, at_criterion };
 
 // How a particle's contact force on an element face is shared by the face's two nodes
-// (docs/solver.md "Particles and their contact"): by the linear shape functions at the contact
+// (docs/studies/axis_kink.md, an experiment of issue 12): by the linear shape functions at the contact
 // point, or by shape function times nodal mass, so that the two nodes accelerate in proportion
 // to their shape functions whatever their masses (a light axis node then is not driven ahead of
 // its neighbour).

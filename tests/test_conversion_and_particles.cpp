@@ -257,8 +257,7 @@ TEST(ParticleContact, MassWeightedFaceLoadAcceleratesTheFaceNodesByTheirShapeFun
     const Totals end = totals(sim);
     EXPECT_NEAR(end.momentum_z, start.momentum_z, 1e-9 * std::abs(start.momentum_z));
     // On the axis face the shape split rings the light axis node: the ledger then closes to 4.5%
-    // only (the grid-scale modes of ParticleBouncesOffAFace, four times stronger), the mass split
-    // to 4e-4, as a particle resolved by the faces does away from the axis.
+    // only (ParticleBouncesOffAFace's face away from the axis: 0.7%), the mass split to 4e-4.
     if (split == FaceLoadSplit::mass) {
       EXPECT_LT(r.energy_error, 0.01);
     }
