@@ -138,12 +138,11 @@ void ParticleContact3::build_face_grid(const NodeStore3& nodes, const PenaltyCon
   // Each face's bounding sphere and diagonal in parallel, each into its own slot; the grid's box
   // (min and max: exact in any order) reduced across threads, the diagonals summed in face order
   // after the loop, so the cell size is the same to the bit for every thread count.
-  for (int part = 0; part < surfaces.num_parts(); ++part)
-    f_sphere_[part].assign(surfaces.surface(part).faces.size(), {0, 0, 0, -1});
   for (int part = 0; part < surfaces.num_parts(); ++part) {
     const auto& faces = surfaces.surface(part).faces;
     const int nf = static_cast<int>(faces.size());
     std::vector<std::array<double, 4>>& spheres = f_sphere_[part];
+    spheres.assign(faces.size(), {0, 0, 0, -1});
     f_diagonal_.assign(faces.size(), -1.0);
     double lo0 = lo[0], lo1 = lo[1], lo2 = lo[2], hi0 = hi[0], hi1 = hi[1], hi2 = hi[2];
     // clang-format off

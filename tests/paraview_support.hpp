@@ -1,10 +1,9 @@
 #pragma once
-// What the ParaView tests share (test_field_writer.cpp, test_solid_3d.cpp): whether pvpython is
-// installed, and the head of their pvpython scripts — the imports and a walk over a reader's output
-// down to its data sets (ParaView's XDMF readers give nested multiblock / multipiece sets).
-#include <cstdlib>
-
-inline bool have_pvpython() { return std::system("command -v pvpython >/dev/null 2>&1") == 0; }
+// What the ParaView tests share (test_field_writer.cpp, test_solid_3d.cpp): the head of their
+// pvpython scripts — the imports and a walk over a reader's output down to its data sets
+// (ParaView's XDMF readers give nested multiblock / multipiece sets). Whether pvpython is there:
+// have_tool("pvpython").
+#include "installed_tools.hpp"
 
 inline constexpr const char* pvpython_prelude = R"(import sys
 from paraview import simple as pv

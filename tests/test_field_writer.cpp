@@ -188,10 +188,6 @@ int count_of(const std::string& text, const std::string& needle) {
   return n;
 }
 
-bool have_tool(const char* name) {
-  return std::system((std::string("command -v ") + name + " >/dev/null 2>&1").c_str()) == 0;
-}
-
 // Writes the reference run and three samples: two snapshots, the first with both quads alive and
 // no particles, the second with moved nodes, the second quad converted and three particles.
 void write_reference_run(const fs::path& h5) {
@@ -367,7 +363,7 @@ TEST_F(FieldWriterTest, RunWithoutParticlesHasNoParticleGrid) {
 // ParaView's own readers, where it is installed: all three open every snapshot with the right
 // blocks, arrays and values (velocities as 2- or 3-component vectors).
 TEST_F(FieldWriterTest, ParaViewReadsMeshAndParticles) {
-  if (!have_pvpython()) GTEST_SKIP() << "pvpython (ParaView) not installed";
+  if (!have_tool("pvpython")) GTEST_SKIP() << "pvpython (ParaView) not installed";
   write_reference_run(dir_ / "fields.h5");
   const fs::path script = dir_ / "check.py";
   std::ofstream(script) << pvpython_prelude << R"(path = sys.argv[1]

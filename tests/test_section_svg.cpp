@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "installed_tools.hpp"
 #include "scene_io.hpp"
 #include "section_svg.hpp"
 #include "solver.hpp"
@@ -81,10 +82,6 @@ std::string half_of(const std::string& svg) {
 std::string lower(std::string text) {
   std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
   return text;
-}
-
-bool have_tool(const char* name) {
-  return std::system((std::string("command -v ") + name + " >/dev/null 2>&1").c_str()) == 0;
 }
 
 std::string read_text(const fs::path& path) {

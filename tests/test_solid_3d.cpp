@@ -533,7 +533,7 @@ TEST(Solid3D, FieldsAndSectionOfA3DRunOpenInParaView) {
     EXPECT_EQ(svg.find("<use"), std::string::npos) << picture << ": a half model is not mirrored";
     EXPECT_NE(svg.find("in the plane y = 0"), std::string::npos) << picture;
   }
-  if (!have_pvpython()) {
+  if (!have_tool("pvpython")) {
     fs::remove_all(dir);
     GTEST_SKIP() << "pvpython (ParaView) not installed: the files were written, not read back";
   }
