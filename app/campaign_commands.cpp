@@ -39,6 +39,11 @@ const char* const campaign_help =
     "bracket ends d_no_fail and d_fail at half the shield mesh (projectile by the same rule) and\n"
     "shows per velocity their outcomes there and mesh_sensitive (an end's verdict changed: d_c moves\n"
     "with the mesh by at least the bracket); its runs are stored and reused like the others.\n"
+    "--transition-scan (the document's \"transition_scan\": true, or {\"points\": n, \"half_width_pct\": w}):\n"
+    "after each velocity's search, runs n diameters (default 9) evenly over d_c ± w% (default 20)\n"
+    "and shows per velocity d50, the diameter where failure is as likely as not, fitted to every run\n"
+    "at the velocity, with its 90% interval and the zone where the verdicts mix\n"
+    "(docs/campaign-format.md, \"Transition scan\").\n"
     "Every velocity is checked before the first run (a bad one is refused, naming it, exit 2), and the\n"
     "campaign is refused when its --jobs largest runs at once would exceed this machine's memory by\n"
     "their estimate, unless --force; --estimate prints the campaign's cost estimate as JSON and exits.\n"
@@ -84,7 +89,7 @@ int command_campaign(const std::vector<std::string>& args) {
   std::string path, db = "hvi.db", out_dir;
   std::vector<std::string> overrides;
   int jobs = 0;
-  bool mesh_check = false, force = false, estimate = false;
+  bool mesh_check = false, transition_scan = false, force = false, estimate = false;
   ExecutorArgs executor_args;
   std::unique_ptr<RunExecutor> executor;
   std::mutex err_mutex;  // whole lines on stderr from every worker
@@ -97,6 +102,7 @@ int command_campaign(const std::vector<std::string>& args) {
       else if (o.is("--set")) overrides.push_back(o.value());
       else if (o.is("--out")) out_dir = o.value();
       else if (o.is_flag("--mesh-check")) mesh_check = true;
+      else if (o.is_flag("--transition-scan")) transition_scan = true;
       else if (o.is_flag("--force")) force = true;
       else if (o.is_flag("--estimate")) estimate = true;
       else if (take_executor_option(o, executor_args)) continue;
@@ -109,14 +115,19 @@ int command_campaign(const std::vector<std::string>& args) {
     // The flag is the document's field, so a campaign asked for either way is the same campaign.
     if (mesh_check) overrides.push_back("mesh_check=true");
     spec = load_campaign(path, overrides);
-    // Velocities run at once, each one run at a time: their largest runs side by side.
+    // The flag asks for the default grid unless the document (or a --set) already gives one.
+    if (transition_scan && !spec.transition_scan) spec.transition_scan = TransitionScanParams{};
+    // Velocities run at once, each one run at a time (a scan's points any number at once): their
+    // largest runs side by side.
     const CampaignCost cost = estimate_campaign_cost(spec);
     if (estimate) {
       std::cout << to_json(cost).dump(2) << std::endl;
       return exit_ok;
     }
     const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    const double at_once = std::min<double>(jobs > 0 ? jobs : cores, spec.velocities_km_s.size());
+    const double at_once =
+        std::min<double>(jobs > 0 ? jobs : cores, static_cast<double>(spec.velocities_km_s.size()) *
+                                                      (spec.transition_scan ? spec.transition_scan->points : 1));
     // On a cluster the runs are the nodes' memory, not this machine's.
     if (const auto too_big = beyond_machine_memory(at_once * cost.run_memory_bytes);
         too_big && !force && executor_args.kind == "local")
@@ -151,6 +162,9 @@ int command_campaign(const std::vector<std::string>& args) {
               << spec.tolerance_mm << " mm, shield mesh " << spec.mesh_rule.shield_mesh_mm << " mm, projectile "
               << projectile_rule_text(spec.mesh_rule);
     if (spec.mesh_check) std::cerr << ", mesh check at " << finer_mesh(spec.mesh_rule).shield_mesh_mm << " mm";
+    if (spec.transition_scan)
+      std::cerr << ", transition scan of " << spec.transition_scan->points << " diameters over d_c ± "
+                << spec.transition_scan->half_width_pct << "%";
     std::cerr << ", store " << db << "\n";
     std::signal(SIGINT, on_interrupt);
     std::signal(SIGTERM, on_interrupt);

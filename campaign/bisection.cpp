@@ -65,9 +65,10 @@ CriticalDiameterSearch::CriticalDiameterSearch(BisectionParams params) : params_
   if (auto why = bisection_params_problem(params_); !why.empty()) throw std::invalid_argument(why);
 }
 
+double on_diameter_grid(double diameter_mm) { return std::round(diameter_mm / diameter_grid_mm) * diameter_grid_mm; }
+
 double CriticalDiameterSearch::on_grid(double d) const {
-  const double rounded = std::round(d / diameter_grid_mm) * diameter_grid_mm;
-  return std::clamp(rounded, params_.d_lo_mm, params_.d_hi_mm);
+  return std::clamp(on_diameter_grid(d), params_.d_lo_mm, params_.d_hi_mm);
 }
 
 CriticalDiameterSearch::Decision CriticalDiameterSearch::decide() const {

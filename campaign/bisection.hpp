@@ -126,6 +126,10 @@ class CriticalDiameterSearch {
   std::string last_error_;
 };
 
+// A diameter on the 1e-4 mm grid every campaign diameter lies on (so that the same diameter asked
+// for twice, by the search or by the transition scan, is the same scene and finds the same run).
+double on_diameter_grid(double diameter_mm);
+
 // Drives a search to its end with a synchronous callback. A callback that throws counts as a run in
 // error with the exception's message.
 using OutcomeFunction = std::function<RunOutcome(double diameter_mm)>;

@@ -5,6 +5,7 @@
 
 #include "campaign_spec.hpp"
 #include "mesh_rule.hpp"
+#include "transition_scan.hpp"
 
 namespace hvi {
 namespace {
@@ -90,6 +91,44 @@ BleMeshCheck mesh_check_of(RunStore& store, const VelocityResult& v, const MeshR
   return check;
 }
 
+// The transition scan of one velocity: the grid of its d_c, the grid's stored runs, and the fit over
+// those and the search's steps (`row.evaluations`), each run once.
+BleTransition transition_of(RunStore& store, const VelocityResult& v, const BleVelocity& row,
+                            const TransitionScanParams& params, const json& spec) {
+  BleTransition t;
+  const std::vector<double> bracket = spec.value("diameter_bracket_mm", std::vector<double>{0.5, 10.0});
+  if (v.d_c_mm) t.grid_mm = transition_scan_diameters(params, *v.d_c_mm, bracket.at(0), bracket.at(1));
+  for (const ScanRun& scan : store.scan_runs_of(v.campaign_id, v.velocity_km_s)) {
+    t.runs.push_back(evaluation_of(CampaignRun{0, scan.diameter_mm, scan.run}));
+    t.wall_s += scan.run.wall_s;
+  }
+  t.complete = !t.grid_mm.empty() && std::all_of(t.grid_mm.begin(), t.grid_mm.end(), [&](double d) {
+    return std::any_of(t.runs.begin(), t.runs.end(), [&](const BleEvaluation& e) { return e.diameter_mm == d; });
+  });
+  std::vector<TransitionPoint> points;
+  std::vector<std::int64_t> counted;
+  for (const std::vector<BleEvaluation>* runs :
+       {&row.evaluations, static_cast<const std::vector<BleEvaluation>*>(&t.runs)})
+    for (const BleEvaluation& e : *runs) {
+      const std::optional<bool> f = fails(e);
+      if (!f || std::find(counted.begin(), counted.end(), e.run_id) != counted.end()) continue;
+      counted.push_back(e.run_id);
+      points.push_back({e.diameter_mm, *f});
+    }
+  t.fit = fit_failure_transition(points);
+  if (t.fit.d50_mm && v.empirical_d_c_mm)
+    t.d50_vs_empirical_pct = 100.0 * (*t.fit.d50_mm - *v.empirical_d_c_mm) / *v.empirical_d_c_mm;
+  if (t.complete) {
+    const auto at = [&](double d) {
+      return fails(
+          *std::find_if(t.runs.begin(), t.runs.end(), [&](const BleEvaluation& e) { return e.diameter_mm == d; }));
+    };
+    const std::optional<bool> low = at(t.grid_mm.front()), high = at(t.grid_mm.back());
+    if (low && high) t.covers_transition = !*low && *high;
+  }
+  return t;
+}
+
 }  // namespace
 
 BleCurve ble_curve(RunStore& store, std::int64_t campaign_id) {
@@ -111,6 +150,9 @@ BleCurve ble_curve(RunStore& store, std::int64_t campaign_id) {
   const std::optional<MeshRule> mesh_rule = mesh_rule_of(spec);
   if (mesh_rule) curve.projectile_mesh = projectile_rule_text(*mesh_rule);
   curve.mesh_check = spec.value("mesh_check", false) && mesh_rule;
+  const std::optional<TransitionScanParams> scan =
+      spec.contains("transition_scan") ? transition_scan_from_json(&spec["transition_scan"]) : std::nullopt;
+  if (scan) curve.transition_scan = to_json(*scan);
   curve.empirical_curve = spec.value("shield", json::object()).contains("rear_wall")
                               ? "Christiansen Whipple (NASA/TM-2009-214785 eqs 4-23..4-26)"
                               : "Christiansen single wall, k = 2.2 (NASA/TM-2009-214785 eqs 4-1..4-6)";
@@ -137,6 +179,11 @@ BleCurve ble_curve(RunStore& store, std::int64_t campaign_id) {
     if (curve.mesh_check) row.mesh_check = mesh_check_of(store, v, *mesh_rule);
     curve.run_wall_s += row.wall_s;
     curve.runs += v.runs;
+    if (scan) {
+      row.transition = transition_of(store, v, row, *scan, spec);
+      curve.run_wall_s += row.transition->wall_s;
+      curve.runs += static_cast<int>(row.transition->runs.size());
+    }
     curve.velocities.push_back(std::move(row));
   }
   if (spec.contains("shield"))
@@ -199,7 +246,24 @@ json to_json(const BleVelocity& v) {
               {"evaluations", std::move(runs)}};
   if (!v.empirical_note.empty()) row["empirical_note"] = v.empirical_note;
   row["mesh_check"] = v.mesh_check ? to_json(*v.mesh_check) : json();
+  row["transition"] = v.transition ? to_json(*v.transition) : json();
   return row;
+}
+
+json to_json(const BleTransition& t) {
+  json runs = json::array();
+  for (const BleEvaluation& e : t.runs) {
+    json run = to_json(e);
+    run.erase("sequence");
+    runs.push_back(std::move(run));
+  }
+  return {{"grid_mm", t.grid_mm},
+          {"runs", std::move(runs)},
+          {"complete", t.complete},
+          {"wall_s", t.wall_s},
+          {"fit", to_json(t.fit)},
+          {"d50_vs_empirical_pct", optional_json(t.d50_vs_empirical_pct)},
+          {"covers_transition", t.covers_transition ? json(*t.covers_transition) : json()}};
 }
 
 json to_json(const BleCurve& curve) {
@@ -216,6 +280,7 @@ json to_json(const BleCurve& curve) {
   doc["projectile_elements_per_diameter"] = curve.projectile_elements_per_diameter;
   doc["projectile_mesh"] = curve.projectile_mesh;
   doc["mesh_check"] = curve.mesh_check;
+  doc["transition_scan"] = curve.transition_scan;
   doc["empirical_curve"] = curve.empirical_curve;
   json velocities = json::array();
   for (const BleVelocity& v : curve.velocities) velocities.push_back(to_json(v));

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "failure_transition.hpp"
 #include "run_result.hpp"
 #include "run_store.hpp"
 
@@ -57,6 +58,22 @@ struct BleMeshCheck {
   std::optional<bool> mesh_sensitive;
 };
 
+// A velocity's transition scan (transition_scan.hpp): the grid around its d_c, the grid's runs, and
+// the failure transition fitted to every run at the velocity with an outcome (the search's steps
+// and the grid's, each run once).
+struct BleTransition {
+  std::vector<double> grid_mm;  // the grid of this velocity's d_c; empty while the search runs
+  std::vector<BleEvaluation> runs;  // the grid's runs stored so far, by diameter (sequence 0)
+  bool complete = false;  // every grid diameter has run
+  double wall_s = 0;  // solver wall time of the grid's runs (a stored run counts its own)
+  FailureTransition fit;
+  std::optional<double> d50_vs_empirical_pct;  // 100 (d50 - empirical) / empirical
+  // Whether the grid reaches past the zone where the verdicts mix: its smallest diameter holds and
+  // its largest fails. false: the transition may extend beyond the grid (widen half_width_pct);
+  // null until the grid is complete or when an end's run has no outcome.
+  std::optional<bool> covers_transition;
+};
+
 struct BleVelocity {
   double velocity_km_s = 0;
   CampaignState state = CampaignState::queued;
@@ -70,6 +87,7 @@ struct BleVelocity {
   double max_energy_error = 0;  // worst energy error of its runs that ended ok
   std::vector<BleEvaluation> evaluations;
   std::optional<BleMeshCheck> mesh_check;  // when the campaign asked for one (mesh_check)
+  std::optional<BleTransition> transition;  // when the campaign asked for a transition scan
 };
 
 struct BleCurve {
@@ -87,11 +105,12 @@ struct BleCurve {
   nlohmann::json projectile_elements_per_diameter;
   std::string projectile_mesh;  // the projectile rule in words; "" when the document has none
   bool mesh_check = false;  // the campaign reruns its bracket ends at shield_mesh_mm / 2
+  nlohmann::json transition_scan;  // the document's {"points", "half_width_pct"}; null: no scan
   std::string empirical_curve;  // which equations, cited
   std::vector<BleVelocity> velocities;  // by velocity
   // The empirical curve drawn beside the simulated brackets: (km/s, mm) every 0.25 km/s, 1..14.
   std::vector<std::pair<double, double>> empirical_curve_points;
-  int runs = 0;
+  int runs = 0;  // the searches' and the transition scans' runs (a run in both counts twice)
   double run_wall_s = 0;
 };
 
@@ -103,6 +122,7 @@ BleCurve ble_curve(RunStore& store, std::int64_t campaign_id);
 nlohmann::json to_json(const BleAnomaly& anomaly);
 nlohmann::json to_json(const BleEvaluation& evaluation);
 nlohmann::json to_json(const BleMeshCheck& check);
+nlohmann::json to_json(const BleTransition& transition);
 nlohmann::json to_json(const BleVelocity& velocity);
 nlohmann::json to_json(const BleCurve& curve);
 

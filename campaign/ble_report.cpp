@@ -11,6 +11,8 @@
 namespace hvi {
 namespace {
 
+using nlohmann::json;
+
 std::string number_or_dash(const std::optional<double>& x, const char* fmt = "%.3f") {
   if (!x) return "-";
   char text[32];
@@ -71,6 +73,38 @@ std::string mesh_check_table(const BleCurve& curve) {
   return out.str();
 }
 
+// The transition scan: per velocity d50 and its interval, the 10-90% width and the zone where the
+// verdicts mix, fitted to every run at the velocity (failure_transition.hpp).
+std::string transition_table(const BleCurve& curve) {
+  std::ostringstream out;
+  const json& scan = curve.transition_scan;
+  out << "\ntransition scan: " << scan.value("points", 0) << " diameters over d_c ± "
+      << scan.value("half_width_pct", 0.0)
+      << "% per velocity; d50 (P(fail) = 1/2) fitted to every run at the velocity, the search's and the scan's\n";
+  char line[512];
+  std::snprintf(line, sizeof line, "%8s  %9s  %17s  %9s  %7s  %13s  %13s  %4s  %4s  %s\n", "V km/s", "d50 mm",
+                "90% interval mm", "emp. mm", "diff %", "d10-d90 mm", "mixed mm", "rev", "runs", "notes");
+  out << line;
+  const auto range = [](const std::optional<double>& a, const std::optional<double>& b) {
+    return a && b ? number_or_dash(a) + "-" + number_or_dash(b) : std::string("-");
+  };
+  for (const BleVelocity& v : curve.velocities) {
+    if (!v.transition) continue;
+    const BleTransition& t = *v.transition;
+    const FailureTransition& f = t.fit;
+    std::string notes = t.grid_mm.empty() ? "no d_c: no grid" : !t.complete ? "scan incomplete" : "";
+    if (t.covers_transition == false) notes += "the mixed zone may extend beyond the grid (widen half_width_pct)";
+    if (!f.note.empty()) notes += (notes.empty() ? "" : "; ") + f.note;
+    std::snprintf(line, sizeof line, "%8.2f  %9s  %17s  %9s  %7s  %13s  %13s  %4d  %4d  ", v.velocity_km_s,
+                  number_or_dash(f.d50_mm).c_str(), range(f.d50_low_mm, f.d50_high_mm).c_str(),
+                  number_or_dash(v.empirical_d_c_mm).c_str(), number_or_dash(t.d50_vs_empirical_pct, "%+.1f").c_str(),
+                  range(f.d10_mm, f.d90_mm).c_str(), range(f.mixed_from_mm, f.mixed_to_mm).c_str(), f.reversals,
+                  f.runs);
+    out << line << notes << "\n";
+  }
+  return out.str();
+}
+
 }  // namespace
 
 std::string ble_table(const BleCurve& curve) {
@@ -104,6 +138,7 @@ std::string ble_table(const BleCurve& curve) {
   std::snprintf(line, sizeof line, "\n%d runs, %.1f s of solver wall time\n", curve.runs, curve.run_wall_s);
   out << line;
   if (curve.mesh_check) out << mesh_check_table(curve);
+  if (!curve.transition_scan.is_null()) out << transition_table(curve);
   return out.str();
 }
 
@@ -118,6 +153,8 @@ std::string ble_plot_svg(const BleCurve& curve) {
   for (const BleVelocity& v : curve.velocities) {
     v_max = std::max(v_max, v.velocity_km_s);
     for (const BleEvaluation& e : v.evaluations) d_max = std::max(d_max, e.diameter_mm);
+    if (v.transition)
+      for (const BleEvaluation& e : v.transition->runs) d_max = std::max(d_max, e.diameter_mm);
   }
   v_max = std::ceil(v_max + 1.0);
   d_max = nice_ceiling(1.05 * d_max);
@@ -184,6 +221,28 @@ std::string ble_plot_svg(const BleCurve& curve) {
                      : "#d62728")
           << "\" stroke=\"" << (held ? "#2a9d2a" : "#555") << "\"/>\n";
       }
+    // The transition scan's runs left of the bracket (smaller, the runs' colours), and d50 with its
+    // 90% interval as a purple bar.
+    if (v.transition) {
+      for (const BleEvaluation& e : v.transition->runs) {
+        const double x = X(vel) - 12, y = Y(e.diameter_mm);
+        if (e.status != RunStatus::ok || e.outcome == Outcome::error || e.outcome == Outcome::none)
+          s << "<path class=\"run scan error\" d=\"M" << x - 3 << "," << y - 3
+            << " l6,6 m0,-6 l-6,6\" stroke=\"#888\"/>\n";
+        else if (e.outcome == Outcome::no_failure)
+          s << "<circle class=\"run scan held\" cx=\"" << x << "\" cy=\"" << y
+            << "\" r=\"2.5\" fill=\"white\" stroke=\"#2a9d2a\" stroke-width=\"1.2\"/>\n";
+        else
+          s << "<circle class=\"run scan failed\" cx=\"" << x << "\" cy=\"" << y << "\" r=\"2.5\" fill=\"#d62728\"/>\n";
+      }
+      const FailureTransition& f = v.transition->fit;
+      if (f.d50_low_mm && f.d50_high_mm)
+        s << "<path class=\"d50-interval\" d=\"M" << X(vel) - 20 << "," << Y(*f.d50_high_mm) << " V" << Y(*f.d50_low_mm)
+          << "\" stroke=\"#7b3fa0\" stroke-width=\"2\"/>\n";
+      if (f.d50_mm)
+        s << "<circle class=\"d50\" cx=\"" << X(vel) - 20 << "\" cy=\"" << Y(*f.d50_mm)
+          << "\" r=\"4\" fill=\"#7b3fa0\"/>\n";
+    }
     if (v.d_no_fail_mm && v.d_fail_mm)
       s << "<rect class=\"bracket\" x=\"" << X(vel) + 6 << "\" y=\"" << Y(*v.d_fail_mm) << "\" width=\"5\" height=\""
         << std::max(1.0, Y(*v.d_no_fail_mm) - Y(*v.d_fail_mm)) << "\" fill=\"#333\"/>\n";
@@ -212,6 +271,10 @@ std::string ble_plot_svg(const BleCurve& curve) {
   if (curve.mesh_check)
     s << "<path d=\"M" << lx + 10 << "," << top + 128 << " l4,4 l-4,4 l-4,-4 z\" fill=\"white\" stroke=\"#555\"/>"
       << "<text x=\"" << lx + 26 << "\" y=\"" << top + 136 << "\">run at mesh / 2</text>\n";
+  if (!curve.transition_scan.is_null())
+    s << "<path d=\"M" << lx + 10 << "," << top + 144 << " v16\" stroke=\"#7b3fa0\" stroke-width=\"2\"/>"
+      << "<circle cx=\"" << lx + 10 << "\" cy=\"" << top + 152 << "\" r=\"4\" fill=\"#7b3fa0\"/>"
+      << "<text x=\"" << lx + 26 << "\" y=\"" << top + 156 << "\">d50, 90% interval</text>\n";
   s << "</g>\n</svg>\n";
   return s.str();
 }

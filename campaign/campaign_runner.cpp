@@ -14,6 +14,7 @@
 #include "bisection.hpp"
 #include "printf_string.hpp"
 #include "solver_build.hpp"
+#include "transition_scan.hpp"
 
 namespace hvi {
 namespace {
@@ -31,12 +32,24 @@ struct VelocityWork {
   double velocity_km_s = 0;
   std::optional<CriticalDiameterSearch> search;
   int next_sequence = 0;
-  bool busy = false;
+  int in_flight = 0;  // its runs being solved now: one for the search or the mesh check, any for the scan
   double empirical_mm = std::nan("");
   double wall_s = 0;
   // The mesh check (spec.mesh_check): the bracket ends already rerun at the finer mesh.
   bool mesh_check = false;
   std::vector<MeshCheckStep> mesh_checked;
+  // The transition scan (spec.transition_scan): its grid diameters run, and those being run now.
+  std::optional<TransitionScanParams> scan;
+  double d_lo_mm = 0, d_hi_mm = 0;
+  std::vector<double> scanned, scanning;
+};
+
+// What a worker runs next for a velocity.
+enum class StepKind { search, mesh_check, scan };
+struct NextStep {
+  StepKind kind = StepKind::search;
+  double diameter_mm = 0;
+  BracketEnd end = BracketEnd::no_fail;  // the mesh check's
 };
 
 // The bracket ends the mesh check has still to rerun at the finer mesh once the search has ended
@@ -62,23 +75,63 @@ std::optional<MeshCheckStep> next_mesh_check(const VelocityWork& w) {
   return due.empty() ? std::nullopt : std::optional(due.front());
 }
 
-// Nothing left to run at this velocity: its search has ended and so has its mesh check.
-bool finished(const VelocityWork& w) { return w.search->done() && !next_mesh_check(w); }
+bool contains(const std::vector<double>& diameters, double d) {
+  return std::find(diameters.begin(), diameters.end(), d) != diameters.end();
+}
 
-// Runs done at this velocity: the search's and the mesh check's.
-int runs_done(const VelocityWork& w) { return w.search->result().runs + static_cast<int>(w.mesh_checked.size()); }
+// The scan's grid diameters still to run once the search has found d_c (none before, none without
+// d_c), those in flight excluded. The grid depends only on d_c, so a resumed campaign asks for the
+// same diameters and finds their runs stored.
+std::vector<double> scan_due(const VelocityWork& w) {
+  std::vector<double> due;
+  if (!w.scan || !w.search->done()) return due;
+  const std::optional<double> d_c = w.search->result().critical_diameter_mm;
+  if (!d_c) return due;
+  for (const double d : transition_scan_diameters(*w.scan, *d_c, w.d_lo_mm, w.d_hi_mm))
+    if (!contains(w.scanned, d) && !contains(w.scanning, d)) due.push_back(d);
+  return due;
+}
+
+// The search's steps, then the mesh check's, one at a time (each depends on the one before); then
+// the scan's, any number at once (they depend only on d_c). None while a step that must come first
+// is in flight.
+std::optional<NextStep> next_step(const VelocityWork& w) {
+  if (!w.search->done()) {
+    if (w.in_flight > 0) return std::nullopt;
+    return NextStep{StepKind::search, *w.search->next_diameter()};
+  }
+  if (const std::optional<MeshCheckStep> check = next_mesh_check(w)) {
+    if (w.in_flight > 0) return std::nullopt;
+    return NextStep{StepKind::mesh_check, check->diameter_mm, check->end};
+  }
+  const std::vector<double> due = scan_due(w);
+  if (due.empty()) return std::nullopt;
+  return NextStep{StepKind::scan, due.front()};
+}
+
+// Nothing left to run or running at this velocity: its search, its mesh check and its scan have
+// ended.
+bool finished(const VelocityWork& w) { return w.in_flight == 0 && !next_step(w); }
+
+// Runs done at this velocity: the search's, the mesh check's and the scan's.
+int runs_done(const VelocityWork& w) {
+  return w.search->result().runs + static_cast<int>(w.mesh_checked.size() + w.scanned.size());
+}
 
 // Runs done and still to go, for the progress line: the bisection of the current edge, or of the
 // whole bracket plus two probes when no edge is known yet (bisection.hpp states both costs), plus
-// the mesh check's (two while the search runs).
+// the mesh check's (two while the search runs) and the scan's (its points while the search runs:
+// at most, since a grid point may be a stored run).
 int runs_planned(const VelocityWork& w) {
   const BisectionResult r = w.search->result();
-  if (r.status != SearchStatus::running) return runs_done(w) + static_cast<int>(mesh_checks_due(w).size());
+  if (r.status != SearchStatus::running)
+    return runs_done(w) + static_cast<int>(mesh_checks_due(w).size() + scan_due(w).size() + w.scanning.size());
   const BisectionParams& p = w.search->params();
   const double width = r.no_fail_mm && r.fail_mm ? *r.fail_mm - *r.no_fail_mm : p.d_hi_mm - p.d_lo_mm;
   const int bisections =
       width > p.tolerance_mm ? static_cast<int>(std::floor(std::log2(width / p.tolerance_mm))) + 1 : 0;
-  return runs_done(w) + bisections + (r.no_fail_mm && r.fail_mm ? 0 : 2) + (w.mesh_check ? 2 : 0);
+  return runs_done(w) + bisections + (r.no_fail_mm && r.fail_mm ? 0 : 2) + (w.mesh_check ? 2 : 0) +
+         (w.scan ? w.scan->points : 0);
 }
 
 // The words of a run for a progress line: its outcome, or its status and error.
@@ -169,6 +222,11 @@ CampaignState run_campaign(RunStore& store, std::int64_t campaign_id, const Camp
         for (const MeshCheckRun& check : store.mesh_checks_of(campaign_id, v))
           if (check.shield_mesh_mm == finer_mm) w.mesh_checked.push_back({check.end, check.diameter_mm});
       }
+      w.scan = spec.transition_scan;
+      w.d_lo_mm = spec.d_lo_mm;
+      w.d_hi_mm = spec.d_hi_mm;
+      if (w.scan)
+        for (const ScanRun& scanned : store.scan_runs_of(campaign_id, v)) w.scanned.push_back(scanned.diameter_mm);
       store.upsert_velocity(
           velocity_result(campaign_id, w, finished(w) ? CampaignState::done : CampaignState::running));
       if (w.next_sequence > 0)
@@ -180,38 +238,43 @@ CampaignState run_campaign(RunStore& store, std::int64_t campaign_id, const Camp
     LocalExecutor local;
     RunExecutor& executor = options.executor ? *options.executor : local;
     const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    // A cluster takes every velocity's run at once; here, `jobs` at a time.
-    const int jobs = executor.runs_elsewhere() ? static_cast<int>(work.size())
-                                               : std::max(1, options.jobs > 0 ? options.jobs : cores);
-    // The cores are split between runs in parallel and threads per run: fewer velocities than
+    // Runs that can be in flight at once: one per velocity, or a scan's points per velocity. A
+    // cluster takes them all at once; here, `jobs` at a time.
+    const int max_parallel = static_cast<int>(work.size()) * (spec.transition_scan ? spec.transition_scan->points : 1);
+    const int jobs = executor.runs_elsewhere() ? max_parallel : std::max(1, options.jobs > 0 ? options.jobs : cores);
+    const int parallel_runs = std::min(jobs, max_parallel);
+    // The cores are split between runs in parallel and threads per run: fewer parallel runs than
     // jobs leave cores to each run's element loops (the 3D formulation's; issue 15).
-    const int threads_per_run =
-        std::max(1, (options.jobs > 0 ? options.jobs : cores) / std::max(1, std::min<int>(jobs, work.size())));
+    const int threads_per_run = std::max(1, (options.jobs > 0 ? options.jobs : cores) / std::max(1, parallel_runs));
     auto worker = [&] {
       std::unique_lock lock(mutex);
       while (failure.empty() && !is_cancelled()) {
         // The velocity with the fewest runs that waits for one: spreads the jobs evenly.
         VelocityWork* next = nullptr;
+        std::optional<NextStep> step;
         bool any_busy = false;
         for (VelocityWork& w : work) {
-          any_busy = any_busy || w.busy;
-          if (w.busy || finished(w)) continue;
-          if (!next || w.search->result().runs < next->search->result().runs) next = &w;
+          any_busy = any_busy || w.in_flight > 0;
+          const std::optional<NextStep> candidate = next_step(w);
+          if (!candidate) continue;
+          if (!next || runs_done(w) + w.in_flight < runs_done(*next) + next->in_flight) {
+            next = &w;
+            step = candidate;
+          }
         }
         if (!next) {
-          if (!any_busy) return;  // every search (and mesh check) has ended
+          if (!any_busy) return;  // every search (and mesh check, and scan) has ended
           changed.wait(lock);
           continue;
         }
         VelocityWork& w = *next;
-        w.busy = true;
-        // A bisection step while the search runs, then the mesh check's steps.
-        const std::optional<MeshCheckStep> check = next_mesh_check(w);
-        const double d = check ? check->diameter_mm : *w.search->next_diameter();
+        ++w.in_flight;
+        const double d = step->diameter_mm;
+        if (step->kind == StepKind::scan) w.scanning.push_back(d);
         const int sequence = w.next_sequence;
         const MeshRule finer = finer_mesh(spec.mesh_rule);
-        const json scene =
-            check ? campaign_run_scene(spec, w.velocity_km_s, d, finer) : campaign_run_scene(spec, w.velocity_km_s, d);
+        const json scene = step->kind == StepKind::mesh_check ? campaign_run_scene(spec, w.velocity_km_s, d, finer)
+                                                              : campaign_run_scene(spec, w.velocity_km_s, d);
         lock.unlock();
         bool reused = false;
         StoredRun run;
@@ -219,23 +282,27 @@ CampaignState run_campaign(RunStore& store, std::int64_t campaign_id, const Camp
         try {
           run = executor.execute(store, define_run(scene), is_cancelled, &reused, threads_per_run);
           if (run.id != 0) {
-            if (check)
-              store.link_mesh_check_run({campaign_id, w.velocity_km_s, check->end, d, finer.shield_mesh_mm, run.id});
+            if (step->kind == StepKind::mesh_check)
+              store.link_mesh_check_run({campaign_id, w.velocity_km_s, step->end, d, finer.shield_mesh_mm, run.id});
+            else if (step->kind == StepKind::scan) store.link_scan_run(campaign_id, w.velocity_km_s, d, run.id);
             else store.link_run(campaign_id, w.velocity_km_s, sequence, d, run.id);
           }
         } catch (const std::exception& e) {
           thrown = e.what();
         }
         lock.lock();
-        w.busy = false;
+        --w.in_flight;
+        if (step->kind == StepKind::scan) w.scanning.erase(std::find(w.scanning.begin(), w.scanning.end(), d));
         changed.notify_all();
         if (!thrown.empty()) {
           failure = thrown;
           return;
         }
         if (run.id == 0) return;  // cancelled: nothing stored, the step is redone on resume
-        if (check) {
-          w.mesh_checked.push_back(*check);
+        if (step->kind == StepKind::mesh_check) {
+          w.mesh_checked.push_back({step->end, d});
+        } else if (step->kind == StepKind::scan) {
+          w.scanned.push_back(d);
         } else {
           w.search->record(d, verdict_of(run));
           w.next_sequence = sequence + 1;
@@ -257,13 +324,14 @@ CampaignState run_campaign(RunStore& store, std::int64_t campaign_id, const Camp
         const BisectionResult r = w.search->result();
         std::string line = printf_string("campaign %lld: v = %g km/s: run %d/~%d ", static_cast<long long>(campaign_id),
                                          w.velocity_km_s, runs_done(w), runs_planned(w));
-        if (check)
-          line += printf_string("mesh check of d_%s = %.4f mm at shield mesh %g mm", to_string(check->end).c_str(), d,
+        if (step->kind == StepKind::mesh_check)
+          line += printf_string("mesh check of d_%s = %.4f mm at shield mesh %g mm", to_string(step->end).c_str(), d,
                                 finer.shield_mesh_mm);
+        else if (step->kind == StepKind::scan) line += printf_string("transition scan d = %.4f mm", d);
         else line += printf_string("d = %.4f mm", d);
         line += printf_string(" -> %s (%.1f s%s); all velocities %d/~%d runs", outcome_text(run).c_str(), run.wall_s,
                               reused ? ", stored run reused" : "", done_all, planned_all);
-        if (!check && w.search->done())
+        if (step->kind == StepKind::search && w.search->done())
           line += r.critical_diameter_mm ? printf_string("; d_c = %.4f mm in [%.4f, %.4f]", *r.critical_diameter_mm,
                                                          *r.no_fail_mm, *r.fail_mm)
                                          : "; no d_c: " + r.reason;
@@ -271,7 +339,7 @@ CampaignState run_campaign(RunStore& store, std::int64_t campaign_id, const Camp
       }
     };
     std::vector<std::thread> threads;
-    for (int i = 0; i < std::min<int>(jobs, static_cast<int>(work.size())); ++i) threads.emplace_back(worker);
+    for (int i = 0; i < parallel_runs; ++i) threads.emplace_back(worker);
     for (std::thread& t : threads) t.join();
   } catch (const std::exception& e) {
     failure = e.what();

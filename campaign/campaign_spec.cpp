@@ -95,15 +95,17 @@ void refuse_invalid_runs(const CampaignSpec& spec) {
 }  // namespace
 
 json CampaignSpec::to_json() const {
-  return json{{"name", name},
-              {"shield", shield},
-              {"velocities_km_s", velocities_km_s},
-              {"diameter_bracket_mm", {d_lo_mm, d_hi_mm}},
-              {"tolerance_mm", tolerance_mm},
-              {"shield_mesh_mm", mesh_rule.shield_mesh_mm},
-              {"projectile_elements_per_diameter", mesh_rule.projectile_elements_per_diameter},
-              {"mesh_check", mesh_check},
-              {"transit_speed_fraction", transit_speed_fraction}};
+  json doc{{"name", name},
+           {"shield", shield},
+           {"velocities_km_s", velocities_km_s},
+           {"diameter_bracket_mm", {d_lo_mm, d_hi_mm}},
+           {"tolerance_mm", tolerance_mm},
+           {"shield_mesh_mm", mesh_rule.shield_mesh_mm},
+           {"projectile_elements_per_diameter", mesh_rule.projectile_elements_per_diameter},
+           {"mesh_check", mesh_check},
+           {"transit_speed_fraction", transit_speed_fraction}};
+  if (transition_scan) doc["transition_scan"] = hvi::to_json(*transition_scan);
+  return doc;
 }
 
 CampaignSpec campaign_from_json(const json& doc, const std::string& base_dir, const std::string& default_name) {
@@ -152,6 +154,7 @@ CampaignSpec campaign_from_json(const json& doc, const std::string& base_dir, co
   spec.mesh_rule.projectile_elements_per_diameter =
       r.number("projectile_elements_per_diameter", default_projectile_elements_per_diameter, ge_le(0.0, 100.0));
   spec.mesh_check = r.boolean("mesh_check", false);
+  spec.transition_scan = transition_scan_from_json(r.find("transition_scan"));
   spec.transit_speed_fraction = r.number("transit_speed_fraction", 0.5, gt_le(0.0, 1.0));
   r.finish();
 

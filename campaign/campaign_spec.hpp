@@ -9,6 +9,7 @@
 
 #include "config_error.hpp"
 #include "mesh_rule.hpp"
+#include "transition_scan.hpp"
 
 namespace hvi {
 
@@ -28,12 +29,16 @@ struct CampaignSpec {
   // Rerun each velocity's bracket ends at the next finer shield mesh after its search (hvi campaign
   // --mesh-check; the BLE then says whether d_c moves with the mesh by at least the bracket).
   bool mesh_check = false;
+  // After each velocity's search, run a grid of diameters around its d_c and fit the failure
+  // transition (transition_scan.hpp; hvi campaign --transition-scan): none unless the document asks.
+  std::optional<TransitionScanParams> transition_scan;
   // End-time rule: at least the time for material at this fraction of the impact speed to cross the
   // standoff plus the shield's own end time (a slow impact needs longer to reach the rear wall).
   double transit_speed_fraction = 0.5;
 
   // The campaign as stored: every default filled, the shield inlined. Its hash identifies the
-  // campaign (the same document resumes the same campaign).
+  // campaign (the same document resumes the same campaign). "transition_scan" is written only when
+  // the document asks for one, so a campaign stored before it existed keeps its hash.
   nlohmann::json to_json() const;
 };
 

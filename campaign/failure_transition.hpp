@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace hvi {
 
 struct TransitionPoint {
@@ -53,5 +55,9 @@ FailureTransition fit_failure_transition(std::vector<TransitionPoint> points);
 
 // The fitted probability of failure at d (NaN without a d50).
 double failure_probability(const FailureTransition& fit, double diameter_mm);
+
+// The fit as the study and the BLE show it: every field, null where it has no value, the interval
+// as "d50_interval_90_mm": [low, high].
+nlohmann::json to_json(const FailureTransition& fit);
 
 }  // namespace hvi

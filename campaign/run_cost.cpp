@@ -256,7 +256,8 @@ RunCost estimate_run_cost(const Scene& scene) {
 
 CampaignCost estimate_campaign_cost(const CampaignSpec& spec) {
   CampaignCost cost;
-  const double runs = search_runs_bound(spec) + (spec.mesh_check ? 2.0 : 0.0);
+  const double runs = search_runs_bound(spec) + (spec.mesh_check ? 2.0 : 0.0) +
+                      (spec.transition_scan ? spec.transition_scan->points : 0.0);
   const std::string name = spec.shield.value("name", spec.name);
   for (const double v : spec.velocities_km_s) {
     // The projectile's mesh follows its diameter (mesh_rule.hpp): more elements at the top of the

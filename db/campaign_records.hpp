@@ -60,4 +60,10 @@ struct MeshCheckRun {
   StoredRun run;
 };
 
+// One run of a campaign velocity's transition scan (a grid diameter around its d_c).
+struct ScanRun {
+  double diameter_mm = 0;
+  StoredRun run;
+};
+
 }  // namespace hvi

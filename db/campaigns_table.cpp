@@ -2,8 +2,9 @@
 
 #include "store_rows.hpp"
 
-// The campaigns, campaign_velocities, campaign_runs and campaign_mesh_checks tables: campaign
-// documents, each velocity's bracket, each bisection step, each bracket end rerun at a finer mesh.
+// The campaigns, campaign_velocities, campaign_runs, campaign_mesh_checks and campaign_scan_runs
+// tables: campaign documents, each velocity's bracket, each bisection step, each bracket end rerun
+// at a finer mesh, each run of the transition scan.
 namespace hvi {
 
 using nlohmann::json;
@@ -200,6 +201,42 @@ std::vector<MeshCheckRun> RunStore::mesh_checks_of(std::int64_t campaign_id, dou
     check.shield_mesh_mm = select.column_double(2);
     check.run = read_run(select, 3);
     out.push_back(std::move(check));
+  }
+  return out;
+}
+
+void RunStore::link_scan_run(std::int64_t campaign_id, double velocity_km_s, double diameter_mm, std::int64_t run_id) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(db_);
+  Statement insert(db_,
+                   "INSERT INTO campaign_scan_runs (campaign_id, velocity_km_s, diameter_mm, run_id) "
+                   "VALUES (?1, ?2, ?3, ?4) ON CONFLICT (campaign_id, velocity_km_s, diameter_mm) DO NOTHING");
+  insert.bind(1, campaign_id).bind(2, velocity_km_s).bind(3, diameter_mm).bind(4, run_id);
+  insert.run();
+  Statement stored(db_,
+                   "SELECT run_id FROM campaign_scan_runs "
+                   "WHERE campaign_id = ?1 AND velocity_km_s = ?2 AND diameter_mm = ?3");
+  stored.bind(1, campaign_id).bind(2, velocity_km_s).bind(3, diameter_mm);
+  if (!stored.step() || stored.column_int(0) != run_id)
+    throw StoreError(db_.path() + ": campaign " + std::to_string(campaign_id) + " scan diameter " +
+                     std::to_string(diameter_mm) + " mm at " + std::to_string(velocity_km_s) +
+                     " km/s is already linked to another run");
+  tx.commit();
+}
+
+std::vector<ScanRun> RunStore::scan_runs_of(std::int64_t campaign_id, double velocity_km_s) {
+  std::lock_guard lock(mutex_);
+  // As in runs_of: the two tables share no column name.
+  Statement select(db_, sql({"SELECT diameter_mm, ", run_columns,
+                             " FROM campaign_scan_runs JOIN runs ON runs.id = campaign_scan_runs.run_id "
+                             "WHERE campaign_id = ?1 AND velocity_km_s = ?2 ORDER BY diameter_mm"}));
+  select.bind(1, campaign_id).bind(2, velocity_km_s);
+  std::vector<ScanRun> out;
+  while (select.step()) {
+    ScanRun scan;
+    scan.diameter_mm = select.column_double(0);
+    scan.run = read_run(select, 1);
+    out.push_back(std::move(scan));
   }
   return out;
 }

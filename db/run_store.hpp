@@ -14,6 +14,8 @@
 //   resumed campaign replays its stored steps and continues from the first missing one.
 // - campaign_mesh_checks records the mesh check of a campaign velocity: its bracket ends rerun at
 //   the next finer shield mesh (kept apart from the steps, which are the search's evidence).
+// - campaign_scan_runs records the transition scan of a campaign velocity: the runs of the diameter
+//   grid around its d_c (apart from the steps too).
 // - work_queue is the server's queue: claim_next hands one queued item to one worker, and
 //   requeue_stale returns the items of workers that died to the queue.
 // - run_requests holds the server's single-run requests (POST /api/runs): `runs` only holds
@@ -44,10 +46,10 @@ namespace hvi {
 
 class RunStore {
  public:
-  // PRAGMA user_version of the file this code writes. 2 added run_requests, 3 campaign_mesh_checks
-  // (an older file is migrated on open: the new tables and indexes are created, nothing else
+  // PRAGMA user_version of the file this code writes. 2 added run_requests, 3 campaign_mesh_checks,
+  // 4 campaign_scan_runs (an older file is migrated on open: the new tables and indexes are created, nothing else
   // changes).
-  static constexpr int schema_version = 3;
+  static constexpr int schema_version = 4;
 
   // Opens or creates the file, in WAL mode with foreign keys on; creates the schema when absent
   // (idempotent, safe against a concurrent opener). Every open first runs SQLite's PRAGMA
@@ -98,6 +100,12 @@ class RunStore {
   // at the finer mesh, replacing what that end had (a bracket end is one diameter per search).
   void link_mesh_check_run(const MeshCheckLink& link);
   std::vector<MeshCheckRun> mesh_checks_of(std::int64_t campaign_id, double velocity_km_s);  // no_fail first
+
+  // Transition scan (campaign_scan_runs): records the run of one grid diameter of (campaign,
+  // velocity). Idempotent like link_run: the same diameter and run again is a no-op; the same
+  // diameter with another run throws StoreError (one diameter is one scene, so one key).
+  void link_scan_run(std::int64_t campaign_id, double velocity_km_s, double diameter_mm, std::int64_t run_id);
+  std::vector<ScanRun> scan_runs_of(std::int64_t campaign_id, double velocity_km_s);  // by diameter
 
   // Work queue.
   std::int64_t enqueue(WorkKind kind, std::int64_t ref_id);

@@ -96,6 +96,20 @@ CREATE TABLE IF NOT EXISTS campaign_mesh_checks (
 CREATE INDEX IF NOT EXISTS campaign_mesh_checks_by_run ON campaign_mesh_checks(run_id);
 )sql";
 
+// Version 4 adds the transition scan (the campaign's "transition_scan"; a v3 file gains it on
+// open): per campaign velocity, the runs of the diameter grid laid around its d_c once the search
+// has ended. Like the mesh check it is not a bisection step, so a resumed search never replays it.
+constexpr std::string_view schema_v4 = R"sql(
+CREATE TABLE IF NOT EXISTS campaign_scan_runs (
+  campaign_id    INTEGER NOT NULL REFERENCES campaigns(id) ON DELETE CASCADE,
+  velocity_km_s  REAL NOT NULL,
+  diameter_mm    REAL NOT NULL,
+  run_id         INTEGER NOT NULL REFERENCES runs(id),
+  PRIMARY KEY (campaign_id, velocity_km_s, diameter_mm)
+);
+CREATE INDEX IF NOT EXISTS campaign_scan_runs_by_run ON campaign_scan_runs(run_id);
+)sql";
+
 // SQLite's structural check of every page of every table and index (not the slower cross-check of
 // indexes against their tables that integrity_check adds): a page overwritten with anything else
 // shows as a malformed b-tree. A store that fails it is refused rather than read or extended.
@@ -154,6 +168,7 @@ RunStore::RunStore(const std::string& path, std::chrono::milliseconds busy_timeo
   if (found < 1) db_.exec_script(schema_v1);
   if (found < 2) db_.exec_script(schema_v2);
   if (found < 3) db_.exec_script(schema_v3);
+  if (found < 4) db_.exec_script(schema_v4);
   if (found < schema_version) db_.exec_script("PRAGMA user_version = " + std::to_string(schema_version));
   tx.commit();
 }

@@ -157,13 +157,22 @@ const char* const page_script = R"js('use strict';
         for (const end of ['d_no_fail', 'd_fail'])
           if (v.mesh_check[end]) table.append(stepRow(v.mesh_check[end], 'mesh check ' + end));
       }
+      if (v.transition) for (const run of v.transition.runs) table.append(stepRow(run, 'scan'));
       if (!v.steps.length) table.append(el('tr', {}, el('td', { colspan: 7, class: 'text' }, 'no run yet')));
       return table;
     }
     function renderVelocities(doc) {
       const table = $('velocities');
+      // With a transition scan, d50 and its 90% interval beside d_c (docs/campaign-format.md).
+      const scan = doc.transition_scan !== null && doc.transition_scan !== undefined;
       const columns = ['V km/s', 'state', 'runs', 'no failure at mm', 'failure at mm', 'd_c mm',
-                       'empirical d_c mm', 'anomalies', 'steps'];
+                       ...(scan ? ['d50 mm (90%)'] : []), 'empirical d_c mm', 'anomalies', 'steps'];
+      const d50 = (v) => {
+        const f = v.transition && v.transition.fit;
+        if (!f) return fmt(null);
+        const [lo, hi] = f.d50_interval_90_mm;
+        return fmt(f.d50_mm) + (lo !== null && hi !== null ? ' (' + fmt(lo) + '\u2013' + fmt(hi) + ')' : '');
+      };
       const body = el('tbody');
       for (const v of doc.velocities) {
         const key = String(v.velocity_km_s);
@@ -183,7 +192,8 @@ const char* const page_script = R"js('use strict';
                        el('td', {}, fmt(v.velocity_km_s, 2)),
                        el('td', { class: 'text state-' + v.state }, v.state), el('td', {}, v.runs),
                        el('td', {}, fmt(v.d_no_fail_mm)), el('td', {}, fmt(v.d_fail_mm)),
-                       el('td', {}, fmt(v.d_c_mm)), el('td', {}, fmt(v.empirical_d_c_mm)),
+                       el('td', {}, fmt(v.d_c_mm)), ...(scan ? [el('td', {}, d50(v))] : []),
+                       el('td', {}, fmt(v.empirical_d_c_mm)),
                        el('td', { class: 'text' }, v.anomalies.map((a) => a.message).join('; ')),
                        el('td', {}, toggle)),
                     steps);

@@ -37,6 +37,7 @@ std::optional<json> campaign_status(RunStore& store, std::int64_t campaign_id) {
   status["projectile_elements_per_diameter"] = ble.projectile_elements_per_diameter;
   status["projectile_mesh"] = ble.projectile_mesh;
   status["mesh_check"] = ble.mesh_check;
+  status["transition_scan"] = ble.transition_scan;
 
   std::map<double, const BleVelocity*> started;
   for (const BleVelocity& v : ble.velocities) started[v.velocity_km_s] = &v;
@@ -52,7 +53,8 @@ std::optional<json> campaign_status(RunStore& store, std::int64_t campaign_id) {
     const auto found = started.find(v);
     json row = {{"velocity_km_s", v},         {"state", "queued"},       {"runs", 0},
                 {"d_c_mm", nullptr},          {"d_no_fail_mm", nullptr}, {"d_fail_mm", nullptr},
-                {"anomalies", json::array()}, {"steps", json::array()},  {"mesh_check", nullptr}};
+                {"anomalies", json::array()}, {"steps", json::array()},  {"mesh_check", nullptr},
+                {"transition", nullptr}};
     // The empirical curve beside it (ble.md), from the campaign's shield: known before any run.
     const double empirical =
         campaign->spec.contains("shield") ? empirical_critical_diameter_mm(campaign->spec["shield"], v) : std::nan("");
@@ -67,6 +69,7 @@ std::optional<json> campaign_status(RunStore& store, std::int64_t campaign_id) {
       if (b.empirical_d_c_mm) row["empirical_d_c_mm"] = *b.empirical_d_c_mm;
       for (const BleAnomaly& a : b.anomalies) row["anomalies"].push_back(to_json(a));
       if (b.mesh_check) row["mesh_check"] = to_json(*b.mesh_check);
+      if (b.transition) row["transition"] = to_json(*b.transition);
       for (const BleEvaluation& e : b.evaluations) {
         row["steps"].push_back(to_json(e));
         if (e.status != RunStatus::ok)

@@ -20,12 +20,14 @@
 #include "ballistic_limit_equations.hpp"
 #include "campaign_runner.hpp"
 #include "campaign_spec.hpp"
+#include "failure_transition.hpp"
 #include "input_hash.hpp"
 #include "json_reader.hpp"
 #include "real_shots.hpp"
 #include "run_key.hpp"
 #include "scene_io.hpp"
 #include "solver_build.hpp"
+#include "transition_scan.hpp"
 
 using namespace hvi;
 using nlohmann::json;
@@ -362,6 +364,91 @@ TEST(CampaignEndToEnd, MeshCheckRerunsTheBracketEndsAtHalfTheShieldMesh) {
   std::ifstream err(dir / "campaign2.log.err");
   const std::string progress((std::istreambuf_iterator<char>(err)), {});
   EXPECT_EQ(progress.find("->"), std::string::npos) << "a stored run was run again:\n" << progress;
+  fs::remove_all(dir);
+}
+
+// hvi campaign --transition-scan: after the search, the grid around d_c is run (any stored run is
+// reused: here the same campaign's bisection, run first without the scan, costs nothing again), each
+// grid run is linked to the campaign, and the BLE fits d50 to every verdict at the velocity; the
+// same command again simulates nothing.
+TEST(CampaignEndToEnd, TransitionScanRunsTheGridAroundDcAndFitsEveryVerdict) {
+  const fs::path dir = scratch("transition_scan");
+  const fs::path db = dir / "hvi.db";
+  std::vector<std::string> args = {"campaign", monolithic_campaign,   "--db", db.string(), "--jobs", "2",
+                                   "--out",    (dir / "out").string()};
+  for (const char* s : {"velocities_km_s=[3]", "tolerance_mm=0.4", "diameter_bracket_mm=[0.5,4]", "shield_mesh_mm=1",
+                        "projectile_elements_per_diameter=4"}) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  // A campaign without a scan keeps the document (and so the hash) it had before scans existed.
+  EXPECT_FALSE(load_campaign(monolithic_campaign).to_json().contains("transition_scan"));
+  ASSERT_EQ(run_hvi(args, dir / "plain.log"), 0);
+  const json plain = ble_json(db, dir / "plain.json");
+  EXPECT_TRUE(plain["transition_scan"].is_null());
+  EXPECT_TRUE(plain["velocities"][0]["transition"].is_null());
+
+  args.insert(args.end(), {"--transition-scan", "--set", "transition_scan.points=7"});
+  ASSERT_EQ(run_hvi(args, dir / "scan.log"), 0);
+  const json doc = ble_json(db, dir / "scan.json");
+  EXPECT_NE(doc["campaign_id"], plain["campaign_id"]);  // another document, another campaign
+  EXPECT_EQ(doc["transition_scan"], json({{"points", 7}, {"half_width_pct", 20.0}}));
+  const json& v = doc["velocities"][0];
+  ASSERT_TRUE(v["d_c_mm"].is_number()) << v.dump(2);
+  EXPECT_EQ(v["d_c_mm"], plain["velocities"][0]["d_c_mm"]);  // the same search, replayed from the store
+  const json& t = v["transition"];
+  ASSERT_TRUE(t.is_object()) << v.dump(2);
+  const std::vector<double> grid = transition_scan_diameters({7, 20}, v["d_c_mm"].get<double>(), 0.5, 4.0);
+  EXPECT_EQ(t["grid_mm"].get<std::vector<double>>(), grid);
+  EXPECT_TRUE(t["complete"].get<bool>());
+  std::vector<double> scanned;
+  for (const json& run : t["runs"]) scanned.push_back(run["diameter_mm"].get<double>());
+  EXPECT_EQ(scanned, grid);
+
+  // The fit is the one of every distinct run at the velocity, the search's and the grid's.
+  std::vector<TransitionPoint> points;
+  std::set<std::int64_t> ids;
+  for (const json* runs : {&v["evaluations"], &t["runs"]})
+    for (const json& run : *runs) {
+      if (run["status"] != "ok" || !ids.insert(run["run_id"].get<std::int64_t>()).second) continue;
+      points.push_back({run["diameter_mm"].get<double>(), run["outcome"] != "no_failure"});
+    }
+  const FailureTransition expected = fit_failure_transition(points);
+  EXPECT_EQ(t["fit"], to_json(expected));
+  ASSERT_TRUE(expected.d50_mm);
+  EXPECT_GT(*expected.d50_mm, grid.front());
+  EXPECT_LT(*expected.d50_mm, grid.back());
+  const bool low_holds = t["runs"].front()["outcome"] == "no_failure",
+             high_fails = t["runs"].back()["outcome"] != "no_failure";
+  EXPECT_EQ(t["covers_transition"], low_holds && high_fails);
+
+  // Linked in the store, each grid run at the campaign's one shield mesh; the search's runs were
+  // reused, only grid diameters the search had not run were simulated.
+  RunStore store(db.string());
+  const std::vector<ScanRun> links = store.scan_runs_of(doc["campaign_id"].get<std::int64_t>(), 3);
+  ASSERT_EQ(links.size(), grid.size());
+  for (const ScanRun& link : links) EXPECT_EQ(link.run.input["mesh"]["size_mm"], 1.0);
+  std::ifstream err(dir / "scan.log.err");
+  const std::string progress((std::istreambuf_iterator<char>(err)), {});
+  std::size_t simulated = 0;
+  for (std::size_t at = progress.find("->"); at != std::string::npos; at = progress.find("->", at + 2)) {
+    const std::string line = progress.substr(at, progress.find('\n', at) - at);
+    if (line.find("stored run reused") == std::string::npos) ++simulated;
+  }
+  std::set<double> searched;
+  for (const json& e : v["evaluations"]) searched.insert(e["diameter_mm"].get<double>());
+  const std::size_t new_points = std::count_if(grid.begin(), grid.end(), [&](double d) { return !searched.count(d); });
+  EXPECT_EQ(simulated, new_points) << progress;
+  std::ifstream table(dir / "scan.log");
+  const std::string text((std::istreambuf_iterator<char>(table)), {});
+  EXPECT_NE(text.find("transition scan: 7 diameters over d_c ± 20% per velocity"), std::string::npos) << text;
+
+  // Again: the same campaign, every run found stored.
+  ASSERT_EQ(run_hvi(args, dir / "again.log"), 0);
+  EXPECT_EQ(ble_json(db, dir / "again.json")["velocities"], doc["velocities"]);
+  std::ifstream again(dir / "again.log.err");
+  const std::string replay((std::istreambuf_iterator<char>(again)), {});
+  EXPECT_EQ(replay.find("->"), std::string::npos) << "a stored run was run again:\n" << replay;
   fs::remove_all(dir);
 }
 

@@ -2,10 +2,14 @@
 // d50 and its interval against data whose answer is known.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
+#include "bisection.hpp"
+#include "config_error.hpp"
 #include "failure_transition.hpp"
+#include "transition_scan.hpp"
 
 namespace hvi {
 namespace {
@@ -92,6 +96,48 @@ TEST(FailureTransition, FailureFallingWithDiameterHasNoD50) {
       fit_failure_transition({{1, true}, {2, true}, {3, false}, {4, true}, {5, false}, {6, false}});
   EXPECT_FALSE(fit.d50_mm);
   EXPECT_FALSE(fit.note.empty());
+}
+
+// The campaign's transition-scan grid (campaign/transition_scan.hpp): n points evenly over
+// d_c (1 ± w), on the 1e-4 mm diameter grid, clamped into the bracket, each once.
+TEST(TransitionScan, GridIsEvenAroundDcOnTheDiameterGridInsideTheBracket) {
+  const std::vector<double> grid = transition_scan_diameters({9, 20}, 5.0, 0.5, 10.0);
+  ASSERT_EQ(grid.size(), 9u);
+  EXPECT_DOUBLE_EQ(grid.front(), 4.0);
+  EXPECT_DOUBLE_EQ(grid.back(), 6.0);
+  EXPECT_DOUBLE_EQ(grid[4], 5.0);
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    EXPECT_NEAR(grid[i], 4.0 + 0.25 * i, 1e-12);
+    EXPECT_EQ(grid[i], on_diameter_grid(grid[i]));  // the bisection's own rounding: the same scene
+  }
+  // Clamped into the bracket; points that coincide after clamping count once.
+  const std::vector<double> clamped = transition_scan_diameters({9, 50}, 1.0, 0.8, 10.0);
+  EXPECT_DOUBLE_EQ(clamped.front(), 0.8);
+  EXPECT_EQ(std::count(clamped.begin(), clamped.end(), 0.8), 1);
+  EXPECT_EQ(clamped.size(), 7u);  // 0.5, 0.625 and 0.75 all clamp to 0.8
+  EXPECT_TRUE(std::is_sorted(clamped.begin(), clamped.end()));
+}
+
+TEST(TransitionScan, DocumentFieldIsOffTrueOrAnObjectAndBadValuesNameTheField) {
+  EXPECT_FALSE(transition_scan_from_json(nullptr));
+  const nlohmann::json off = false, on = true, custom = {{"points", 5}, {"half_width_pct", 30}};
+  EXPECT_FALSE(transition_scan_from_json(&off));
+  ASSERT_TRUE(transition_scan_from_json(&on));
+  EXPECT_EQ(transition_scan_from_json(&on)->points, 9);
+  EXPECT_EQ(transition_scan_from_json(&custom)->points, 5);
+  EXPECT_EQ(transition_scan_from_json(&custom)->half_width_pct, 30);
+  const auto field = [](const nlohmann::json& value) -> std::string {
+    try {
+      transition_scan_from_json(&value);
+    } catch (const ConfigError& e) {
+      return e.field;
+    }
+    return "(accepted)";
+  };
+  EXPECT_EQ(field(nlohmann::json{{"points", 2}}), "transition_scan.points");
+  EXPECT_EQ(field(nlohmann::json{{"half_width_pct", 0}}), "transition_scan.half_width_pct");
+  EXPECT_EQ(field(nlohmann::json{{"pionts", 9}}), "transition_scan.pionts");
+  EXPECT_EQ(field(nlohmann::json("wide")), "transition_scan");
 }
 
 }  // namespace

@@ -989,6 +989,46 @@ TEST(Server, PageScriptFollowsARunningCampaignAndItsRequestsWorkAsThePageSendsTh
             std::string::npos);
 }
 
+// A campaign with a transition scan, over HTTP and on the page: the status carries the document's
+// grid and per velocity the fit (the same as `hvi ble`'s), and the page's script adds the d50 column
+// and lists the grid's runs with the steps.
+TEST(Server, TransitionScanShowsInTheStatusAndOnThePage) {
+  ScratchDir dir("page_scan");
+  const std::string db = dir.file("hvi.db");
+  ServeProcess server(db, dir.path() / "serve.log");
+  const int port = server.port();
+  json campaign = tiny_campaign("scanned");
+  campaign["transition_scan"] = {{"points", 5}, {"half_width_pct", 30}};
+  const Reply submitted = post(port, "/api/campaigns", campaign.dump());
+  ASSERT_EQ(submitted.status, 202) << submitted.body;
+  const std::int64_t id = submitted.doc().at("id").get<std::int64_t>();
+  const std::string path = "/api/campaigns/" + std::to_string(id);
+  const json status = wait_for_state(port, path, {"done", "error", "cancelled"}, 120s);
+  ASSERT_EQ(status.value("state", ""), "done") << status.dump(2) << server.log();
+  EXPECT_EQ(status["transition_scan"], json({{"points", 5}, {"half_width_pct", 30.0}}));
+  const json curve = get(port, path + "/ble").doc();
+  int scan_runs = 0;
+  for (std::size_t i = 0; i < status["velocities"].size(); ++i) {
+    const json& v = status["velocities"][i];
+    ASSERT_TRUE(v["transition"].is_object()) << v.dump(2);
+    EXPECT_EQ(v["transition"], curve["velocities"][i]["transition"]);
+    EXPECT_TRUE(v["transition"]["complete"].get<bool>());
+    scan_runs += static_cast<int>(v["transition"]["runs"].size());
+  }
+  EXPECT_GE(scan_runs, 6);  // 5 per velocity, fewer only where the bracket clamps the grid
+
+  if (!fs::exists("/usr/bin/chromium")) GTEST_SKIP() << "no /usr/bin/chromium (Debian package chromium)";
+  const std::string dom = page_dom(dir, port, "?campaign=" + std::to_string(id));
+  EXPECT_NE(dom.find("<th>d50 mm (90%)</th>"), std::string::npos) << dom.substr(0, 3000);
+  EXPECT_EQ(count_of(dom, "<td>scan</td>"), scan_runs);
+  const json& fit = status["velocities"][0]["transition"]["fit"];
+  if (fit["d50_mm"].is_number()) {
+    char d50[32];
+    std::snprintf(d50, sizeof d50, "<td>%.3f (", fit["d50_mm"].get<double>());
+    EXPECT_NE(dom.find(d50), std::string::npos) << d50;
+  }
+}
+
 // A run behind a bracket, opened from its step's link: the page's script draws its verdict, the
 // evidence and the measurements from GET /api/stored-runs/{id}, and shows its section picture (the
 // browser's request for it renders and keeps it).

@@ -158,8 +158,8 @@ TEST_F(StoreTest, SchemaCreationIsIdempotent) {
   Statement journal(db, "PRAGMA journal_mode");
   ASSERT_TRUE(journal.step());
   EXPECT_EQ(journal.column_text(0), "wal");
-  for (const char* table :
-       {"campaigns", "campaign_velocities", "runs", "campaign_runs", "campaign_mesh_checks", "work_queue"}) {
+  for (const char* table : {"campaigns", "campaign_velocities", "runs", "campaign_runs", "campaign_mesh_checks",
+                            "campaign_scan_runs", "work_queue"}) {
     Statement exists(db, "SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = ?1");
     exists.bind(1, table);
     ASSERT_TRUE(exists.step());
@@ -357,6 +357,22 @@ TEST_F(StoreTest, CampaignVelocityAndLinkRoundTrip) {
   EXPECT_EQ(store.runs_of(id, 3.0).size(), 1u);
   EXPECT_TRUE(store.runs_of(id, 5.0).empty());
   EXPECT_EQ(count("campaign_runs"), 4);
+
+  // Transition-scan runs: linked out of order and twice, listed once each by diameter; one
+  // diameter is one scene, so linking it to another run is refused.
+  store.link_scan_run(id, 7.0, 1.5, r1.id);
+  store.link_scan_run(id, 7.0, 1.0, r0.id);
+  store.link_scan_run(id, 7.0, 1.5, r1.id);  // a resumed scan finds its run stored and links it again
+  EXPECT_THROW(store.link_scan_run(id, 7.0, 1.5, r0.id), StoreError);
+  EXPECT_THROW(store.link_scan_run(id, 7.0, 2.0, r1.id + 99), StoreError);  // no such run
+  const std::vector<ScanRun> scanned = store.scan_runs_of(id, 7.0);
+  ASSERT_EQ(scanned.size(), 2u);
+  EXPECT_DOUBLE_EQ(scanned[0].diameter_mm, 1.0);
+  EXPECT_EQ(scanned[0].run.id, r0.id);
+  EXPECT_DOUBLE_EQ(scanned[1].diameter_mm, 1.5);
+  EXPECT_EQ(scanned[1].run.measurements, r1.measurements);
+  EXPECT_TRUE(store.scan_runs_of(id, 3.0).empty());
+  EXPECT_EQ(count("campaign_runs"), 4);  // the scan is not a bisection step
 }
 
 TEST_F(StoreTest, QueueClaimIsExclusiveAcrossConnections) {
