@@ -129,21 +129,6 @@ FailureTransition fit_of(const std::vector<FailureTransitionStudy::Run>& runs) {
   return fit_failure_transition(pts);
 }
 
-json fit_json(const FailureTransition& f) {
-  return {{"runs", f.runs},
-          {"failures", f.failures},
-          {"d50_mm", value_or_null(f.d50_mm)},
-          {"d50_interval_90_mm", {value_or_null(f.d50_low_mm), value_or_null(f.d50_high_mm)}},
-          {"scale_mm", value_or_null(f.scale_mm)},
-          {"d10_mm", value_or_null(f.d10_mm)},
-          {"d90_mm", value_or_null(f.d90_mm)},
-          {"mixed_from_mm", value_or_null(f.mixed_from_mm)},
-          {"mixed_to_mm", value_or_null(f.mixed_to_mm)},
-          {"reversals", f.reversals},
-          {"step", f.step},
-          {"note", f.note}};
-}
-
 // The verdicts in diameter order, one mark each ("5.2· 5.4F"), so the reversals can be read.
 std::string verdict_strip(const json& runs) {
   std::string s;
@@ -212,7 +197,7 @@ json failure_transition_json(const FailureTransitionStudy& study) {
                            {"errors", errors},
                            {"runs_wall_s", wall},
                            {"max_energy_error", max_err},
-                           {"fit", fit_json(fit)}});
+                           {"fit", to_json(fit)}});
   }
   const RichardsonEstimate est = richardson_finest(study.sizes_mm, d50);
   std::optional<double> change_pct;
