@@ -69,7 +69,16 @@ std::optional<json> campaign_status(RunStore& store, std::int64_t campaign_id) {
       if (b.empirical_d_c_mm) row["empirical_d_c_mm"] = *b.empirical_d_c_mm;
       for (const BleAnomaly& a : b.anomalies) row["anomalies"].push_back(to_json(a));
       if (b.mesh_check) row["mesh_check"] = to_json(*b.mesh_check);
-      if (b.transition) row["transition"] = to_json(*b.transition);
+      if (b.transition) {
+        row["transition"] = to_json(*b.transition);
+        for (const BleEvaluation& e : b.transition->runs)
+          if (e.status != RunStatus::ok)
+            errors.push_back({{"velocity_km_s", v},
+                              {"transition_scan", true},
+                              {"diameter_mm", e.diameter_mm},
+                              {"run_id", e.run_id},
+                              {"error", e.error.empty() ? "run in error" : e.error}});
+      }
       for (const BleEvaluation& e : b.evaluations) {
         row["steps"].push_back(to_json(e));
         if (e.status != RunStatus::ok)
@@ -83,6 +92,7 @@ std::optional<json> campaign_status(RunStore& store, std::int64_t campaign_id) {
     done += row["state"] == "done";
     running += row["state"] == "running";
     runs += static_cast<int>(row["steps"].size());
+    if (row["transition"].is_object()) runs += static_cast<int>(row["transition"]["runs"].size());
     rows.push_back(std::move(row));
   }
   status["progress"] = {{"velocities_total", velocities.size()},

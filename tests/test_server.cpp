@@ -1016,6 +1016,9 @@ TEST(Server, TransitionScanShowsInTheStatusAndOnThePage) {
     scan_runs += static_cast<int>(v["transition"]["runs"].size());
   }
   EXPECT_GE(scan_runs, 6);  // 5 per velocity, fewer only where the bracket clamps the grid
+  int steps = 0;
+  for (const json& v : status["velocities"]) steps += static_cast<int>(v["steps"].size());
+  EXPECT_EQ(status["progress"]["runs"], steps + scan_runs);  // the page's "N runs" counts the scan's
 
   if (!fs::exists("/usr/bin/chromium")) GTEST_SKIP() << "no /usr/bin/chromium (Debian package chromium)";
   const std::string dom = page_dom(dir, port, "?campaign=" + std::to_string(id));
