@@ -17,6 +17,7 @@
 #include "data_dirs.hpp"
 #include "parallel_for.hpp"
 #include "real_shots_report.hpp"
+#include "real_shots_scan.hpp"
 #include "scene_io.hpp"
 
 namespace hvi::cli {
@@ -30,7 +31,12 @@ const char* const validate_whipple_help =
     "and the equation's, and the hit rates of both. --oblique runs the 24 oblique shots of\n"
     "reference/whipple_oblique_dev.csv (30-75 degrees) instead, in 3D (issue 15), beside the\n"
     "equation's obliquity form; a 3D shot at the validation's mesh takes an hour or more. --shot ID\n"
-    "(again for more) runs only the shots of those IDs (shotID column), after --every and --limit.\n";
+    "(again for more) runs only the shots of those IDs (shotID column), after --every and --limit.\n"
+    "--transition-scan: each shot is also run at --scan-points N diameters (default 9) over\n"
+    "d (1 ± --scan-half-width W %, default 20), everything else the shot's, and scored by P(fail) at\n"
+    "its diameter from the logistic fit of those verdicts (right when on the experiment's side of\n"
+    "1/2; the Brier score beside the equation's), with the single run's score on the same shots;\n"
+    "DIR/whipple_scan.{md,json} (campaign/real_shots_scan.hpp). N times the runs.\n";
 
 namespace {
 
@@ -45,8 +51,9 @@ int command_validate_whipple(const std::vector<std::string>& args) {
   int jobs = 0, limit = 0, every = 1;
   std::string out_dir = "out/validate/whipple", db;
   std::vector<std::string> overrides, shot_ids;
-  bool as_json = false, oblique = false;
-  std::vector<RealShot> shots;
+  bool as_json = false, oblique = false, scan = false;
+  TransitionScanParams scan_params;
+  std::vector<RealShot> shots, scan_shots;  // with --transition-scan: every variant, and the shots themselves
   json base;
   try {
     OptionCursor o(args, "validate whipple");
@@ -60,6 +67,9 @@ int command_validate_whipple(const std::vector<std::string>& args) {
       else if (o.is("--json")) as_json = true;
       else if (o.is("--oblique")) oblique = true;
       else if (o.is("--shot")) shot_ids.push_back(o.non_empty_value());
+      else if (o.is_flag("--transition-scan")) scan = true;
+      else if (o.is("--scan-points")) scan_params.points = o.positive_int(101);
+      else if (o.is("--scan-half-width")) scan_params.half_width_pct = o.positive_number(90);
       else o.unknown();
     }
     const fs::path csv = reference_dir() / (oblique ? "whipple_oblique_dev.csv" : "whipple_experiments_dev.csv");
@@ -73,6 +83,14 @@ int command_validate_whipple(const std::vector<std::string>& args) {
         chosen.push_back(*it);
       }
       shots = std::move(chosen);
+    }
+    if (scan_params.points < 3) throw ConfigError("--scan-points", "must be at least 3");
+    if (scan) {
+      std::vector<RealShot> variants;
+      for (const RealShot& s : shots)
+        for (const RealShot& v : real_shot_scan_variants(s, scan_params)) variants.push_back(v);
+      scan_shots = std::move(shots);
+      shots = std::move(variants);
     }
     base = resolved_scene_json(config_dir() + "/scenes/whipple.json", overrides);
     // Every shot's scene is checked before anything runs: bad input writes nothing.
@@ -88,6 +106,15 @@ int command_validate_whipple(const std::vector<std::string>& args) {
   const int threads = resolve_jobs(jobs, shots.size());
   double wall_s = 0;
   const std::vector<RealShotResult> results = run_real_shots(shots, base, store.get(), threads, progress_line, wall_s);
+  if (scan) {
+    const RealShotsReport report = real_shots_scan_report(score_real_shot_scans(scan_shots, results, scan_params),
+                                                          scan_params, wall_s, threads, overrides);
+    write_atomically(fs::path(out_dir) / "whipple_scan.json", report.document.dump(2) + "\n");
+    write_atomically(fs::path(out_dir) / "whipple_scan.md", report.markdown);
+    if (as_json) std::cout << report.document.dump(2) << std::endl;
+    else std::cout << report.markdown;
+    return report.errors == 0 ? 0 : 1;
+  }
   const RealShotsReport report =
       oblique ? real_shots_report(results, wall_s, threads, overrides,
                                   "reference/whipple_oblique_dev.csv (oblique shots, the angle from the plate normal "

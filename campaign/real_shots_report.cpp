@@ -131,4 +131,135 @@ RealShotsReport real_shots_report(const std::vector<RealShotResult>& results, do
   return report;
 }
 
+namespace {
+
+bool has_outcome(const RealShotResult& r) {
+  return r.status == RunStatus::ok && r.outcome != Outcome::none && r.outcome != Outcome::error;
+}
+bool fails(const RealShotResult& r) { return r.outcome == Outcome::perforation || r.outcome == Outcome::spall; }
+
+// One mark per grid diameter, smallest first: F fails, . holds, E error; the shot's own in brackets.
+std::string verdict_strip(const RealShotScan& scan) {
+  std::string s;
+  for (const RealShotResult& r : scan.runs) {
+    const char mark = !has_outcome(r) ? 'E' : fails(r) ? 'F' : '.';
+    if (r.shot.diameter_mm == scan.shot.diameter_mm) s += std::string("[") + mark + "]";
+    else s += mark;
+  }
+  return s;
+}
+
+}  // namespace
+
+RealShotsReport real_shots_scan_report(const std::vector<RealShotScan>& scans, const TransitionScanParams& params,
+                                       double wall_s, int jobs, const std::vector<std::string>& overrides,
+                                       const std::string& shots_file) {
+  int right = 0, called = 0, undecided = 0, no_p = 0, single_right = 0, single_scored = 0, eq_right = 0, errors = 0;
+  int runs = 0;
+  double brier = 0, eq_brier_on_scored = 0;
+  json rows = json::array();
+  std::string md = "# Real Whipple shots scored by P(fail)\n\nShots: " + shots_file +
+                   printf_string(
+                       ". Each shot run at %d diameters over d (1 ± %g%%), everything else the shot's; "
+                       "P(fail) at the shot's diameter from the logistic fit of those verdicts "
+                       "(failure = perforation or spall, SPEC §5; campaign/real_shots_scan.hpp). Ours: P "
+                       "when P(fail) > 1/2, NP when < 1/2. Single run: the shot's own diameter alone. "
+                       "Equation: Christiansen Whipple (ble.md) for each shot's own geometry.\n\n",
+                       params.points, params.half_width_pct) +
+                   "| source | shot | V km/s | t_b mm | S mm | t_w mm | d mm | exp | grid (F fails, . holds, [own]) | "
+                   "P(fail) | ours | single run | equation | wall s |\n"
+                   "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const RealShotScan& scan : scans) {
+    const RealShot& shot = scan.shot;
+    const bool y = shot.perforated;
+    const bool eq = empirical_predicts_failure(shot);
+    eq_right += eq == y;
+    double shot_wall = 0;
+    const RealShotResult* own = nullptr;
+    for (const RealShotResult& r : scan.runs) {
+      ++runs;
+      shot_wall += r.wall_s;
+      errors += !has_outcome(r);
+      if (r.shot.diameter_mm == shot.diameter_mm) own = &r;
+    }
+    if (own && has_outcome(*own)) {
+      ++single_scored;
+      single_right += fails(*own) == y;
+    }
+    std::string ours = "-";
+    if (!scan.p_fail) {
+      ++no_p;
+    } else {
+      brier += (*scan.p_fail - y) * (*scan.p_fail - y);
+      eq_brier_on_scored += (eq != y);
+      if (*scan.p_fail == 0.5) {
+        ++undecided;
+        ours = "1/2";
+      } else {
+        ++called;
+        const bool p = *scan.p_fail > 0.5;
+        right += p == y;
+        ours = perforation_text(p);
+      }
+    }
+    json grid = json::array();
+    for (const RealShotResult& r : scan.runs)
+      grid.push_back({{"diameter_mm", r.shot.diameter_mm},
+                      {"status", to_string(r.status)},
+                      {"outcome", to_string(r.outcome)},
+                      {"error", r.error},
+                      {"wall_s", r.wall_s}});
+    rows.push_back({{"source", shot.source},
+                    {"shot", shot.shot_id},
+                    {"velocity_km_s", shot.velocity_km_s},
+                    {"bumper_mm", shot.bumper_thickness_mm},
+                    {"standoff_mm", shot.standoff_mm},
+                    {"wall_mm", shot.wall_thickness_mm},
+                    {"diameter_mm", shot.diameter_mm},
+                    {"angle_deg", shot.angle_deg},
+                    {"experiment", perforation_text(y)},
+                    {"grid", std::move(grid)},
+                    {"fit", to_json(scan.fit)},
+                    {"p_fail", scan.p_fail ? json(*scan.p_fail) : json()},
+                    {"ours", ours == "-" || ours == "1/2" ? json() : json(ours)},
+                    {"single_run", own && has_outcome(*own) ? json(perforation_text(fails(*own))) : json()},
+                    {"equation", perforation_text(eq)},
+                    {"wall_s", shot_wall}});
+    md += printf_string("| %s | %s | %.2f | %.2f | %.1f | %.2f | %.3g | %s | %s | %s | %s | %s | %s | %.1f |\n",
+                        shot.source.c_str(), shot.shot_id.c_str(), shot.velocity_km_s, shot.bumper_thickness_mm,
+                        shot.standoff_mm, shot.wall_thickness_mm, shot.diameter_mm, perforation_text(y),
+                        verdict_strip(scan).c_str(), scan.p_fail ? printf_string("%.2f", *scan.p_fail).c_str() : "-",
+                        ours.c_str(), own && has_outcome(*own) ? perforation_text(fails(*own)) : "-",
+                        perforation_text(eq), shot_wall);
+  }
+  const int with_p = static_cast<int>(scans.size()) - no_p;
+  md += printf_string(
+      "\n%zu shots, %d runs (%d in error, left out of their fits). By P(fail): ours right on %d of %d called "
+      "(%d at exactly 1/2, %d without P); the single run right on %d of %d; the equation on %d of %zu.\n"
+      "Brier score over the %d shots with P: ours %.3f, the equation %.3f (its 0/1 verdict: the error rate).\n"
+      "Wall time %.1f s (%d jobs).\n",
+      scans.size(), runs, errors, right, called, undecided, no_p, single_right, single_scored, eq_right, scans.size(),
+      with_p, with_p ? brier / with_p : 0.0, with_p ? eq_brier_on_scored / with_p : 0.0, wall_s, jobs);
+  RealShotsReport report;
+  report.markdown = md;
+  report.errors = errors;
+  report.document = {{"shots", rows},
+                     {"failure", "perforation or spall"},
+                     {"transition_scan", to_json(params)},
+                     {"ours_right", right},
+                     {"ours_called", called},
+                     {"undecided", undecided},
+                     {"without_p", no_p},
+                     {"single_run_right", single_right},
+                     {"single_run_scored", single_scored},
+                     {"equation_right", eq_right},
+                     {"brier_ours", with_p ? json(brier / with_p) : json()},
+                     {"brier_equation", with_p ? json(eq_brier_on_scored / with_p) : json()},
+                     {"errors", errors},
+                     {"wall_s", wall_s},
+                     {"jobs", jobs},
+                     {"overrides", overrides}};
+  return report;
+}
+
 }  // namespace hvi

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "real_shots_scan.hpp"
 #include "real_shots_validation.hpp"
 
 namespace hvi {
@@ -20,6 +21,14 @@ struct RealShotsReport {
 // `shots_file`: the reference file the shots came from, as the report's header names it.
 RealShotsReport real_shots_report(
     const std::vector<RealShotResult>& results, double wall_s, int jobs, const std::vector<std::string>& overrides,
+    const std::string& shots_file = "reference/whipple_experiments_dev.csv (Swift et al., AFML-TR-67-324, -68-257)");
+
+// The same shots scored by P(fail) from their grids (real_shots_scan.hpp): per shot the verdict at
+// every grid diameter, P(fail) at the shot's own, our call (P above 1/2, NP below, none at 1/2), the
+// single run's and the equation's; the hit rates and Brier scores of all three.
+RealShotsReport real_shots_scan_report(
+    const std::vector<RealShotScan>& scans, const TransitionScanParams& params, double wall_s, int jobs,
+    const std::vector<std::string>& overrides,
     const std::string& shots_file = "reference/whipple_experiments_dev.csv (Swift et al., AFML-TR-67-324, -68-257)");
 
 }  // namespace hvi

@@ -47,9 +47,9 @@ std::vector<RealShotResult> run_real_shots(const std::vector<RealShot>& shots, c
     ++done;
     if (!progress) return;
     progress(printf_string(
-        "shot %zu/%zu %s %s: V %.2f, t_b %.2f, S %.1f, t_w %.2f mm -> %s (exp %s, %.1f s%s)", done, shots.size(),
-        r.shot.source.c_str(), r.shot.shot_id.c_str(), r.shot.velocity_km_s, r.shot.bumper_thickness_mm,
-        r.shot.standoff_mm, r.shot.wall_thickness_mm,
+        "shot %zu/%zu %s %s: d %.4g, V %.2f, t_b %.2f, S %.1f, t_w %.2f mm -> %s (exp %s, %.1f s%s)", done,
+        shots.size(), r.shot.source.c_str(), r.shot.shot_id.c_str(), r.shot.diameter_mm, r.shot.velocity_km_s,
+        r.shot.bumper_thickness_mm, r.shot.standoff_mm, r.shot.wall_thickness_mm,
         r.status == RunStatus::ok ? std::string(to_string(r.outcome)).c_str() : ("error: " + r.error).c_str(),
         perforation_text(r.shot.perforated), r.wall_s, r.reused ? ", stored" : ""));
   });

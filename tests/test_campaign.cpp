@@ -24,6 +24,8 @@
 #include "input_hash.hpp"
 #include "json_reader.hpp"
 #include "real_shots.hpp"
+#include "real_shots_report.hpp"
+#include "real_shots_scan.hpp"
 #include "run_key.hpp"
 #include "scene_io.hpp"
 #include "solver_build.hpp"
@@ -664,6 +666,117 @@ TEST(CampaignCli, ValidateWhippleCutShortScoresItsShot) {
   EXPECT_EQ(doc["by_kind"]["NP"][shot["outcome"].get<std::string>()], 1);
   EXPECT_EQ(doc["equation_right"], 1);  // the handbook holds this shot (NP) too
   EXPECT_TRUE(fs::exists(dir / "whipple.md"));
+}
+
+// Real shots scored by P(fail) (campaign/real_shots_scan.hpp): the grid around a shot's diameter
+// keeps everything else the shot's and has the shot itself at its middle; the fit of its verdicts
+// gives P(fail) at the shot's diameter; the report's scores follow from those.
+namespace {
+RealShotResult verdict(const RealShot& shot, double d, Outcome outcome) {
+  RealShotResult r;
+  r.shot = shot;
+  r.shot.diameter_mm = d;
+  r.status = outcome == Outcome::error ? RunStatus::error : RunStatus::ok;
+  r.outcome = outcome;
+  return r;
+}
+}  // namespace
+
+TEST(RealShots, ScanAroundAShotFitsItsVerdictsAndScoresByPFail) {
+  RealShot shot = aluminium_shot(6.5, 1.0, 50.8, 2.0);
+  shot.diameter_mm = 3.18;
+  shot.perforated = true;
+  const TransitionScanParams params{5, 20};
+  const std::vector<RealShot> variants = real_shot_scan_variants(shot, params);
+  ASSERT_EQ(variants.size(), 5u);
+  EXPECT_EQ(variants[2].diameter_mm, 3.18);  // the shot itself: the plain validation's run and key
+  EXPECT_NEAR(variants[0].diameter_mm, 0.8 * 3.18, 1e-4);
+  EXPECT_NEAR(variants[4].diameter_mm, 1.2 * 3.18, 1e-4);
+  for (const RealShot& v : variants) {
+    EXPECT_EQ(v.velocity_km_s, shot.velocity_km_s);
+    EXPECT_EQ(v.standoff_mm, shot.standoff_mm);
+    EXPECT_EQ(v.wall_thickness_mm, shot.wall_thickness_mm);
+    EXPECT_EQ(v.perforated, shot.perforated);
+  }
+
+  RealShot held = shot;
+  held.shot_id = "2";
+  held.perforated = false;
+  RealShot mixed = shot;
+  mixed.shot_id = "3";
+  const auto grid = [&](const RealShot& s, std::vector<Outcome> outcomes) {
+    std::vector<RealShotResult> out;
+    const std::vector<RealShot> v = real_shot_scan_variants(s, params);
+    for (std::size_t i = 0; i < v.size(); ++i) out.push_back(verdict(s, v[i].diameter_mm, outcomes[i]));
+    return out;
+  };
+  using O = Outcome;
+  std::vector<RealShotResult> results =
+      grid(shot, {O::no_failure, O::no_failure, O::perforation, O::spall, O::perforation});
+  for (const RealShotResult& r : grid(held, {O::no_failure, O::error, O::no_failure, O::no_failure, O::no_failure}))
+    results.push_back(r);
+  for (const RealShotResult& r :
+       grid(mixed, {O::no_failure, O::perforation, O::no_failure, O::perforation, O::perforation}))
+    results.push_back(r);
+  const std::vector<RealShotScan> scans = score_real_shot_scans({shot, held, mixed}, results, params);
+  ASSERT_EQ(scans.size(), 3u);
+  // A step between the 2nd and 3rd diameters: the shot lies on the failing side.
+  EXPECT_TRUE(scans[0].fit.step);
+  EXPECT_EQ(scans[0].p_fail, 1.0);
+  // Every run with an outcome held (the error is left out): P = 0.
+  EXPECT_EQ(scans[1].fit.runs, 4);
+  EXPECT_EQ(scans[1].p_fail, 0.0);
+  // Mixed verdicts: the logistic's P at the shot's diameter, which holds in its own run.
+  ASSERT_TRUE(scans[2].p_fail);
+  EXPECT_EQ(*scans[2].p_fail, failure_probability(scans[2].fit, 3.18));
+  EXPECT_GT(*scans[2].p_fail, 0.5);  // three failures of five, two of them above the shot
+  EXPECT_LT(*scans[2].p_fail, 1.0);
+
+  const RealShotsReport report = real_shots_scan_report(scans, params, 1.0, 1, {});
+  const json& doc = report.document;
+  EXPECT_EQ(doc["ours_called"], 3);
+  EXPECT_EQ(doc["ours_right"], 3);  // P, NP, P against P, NP, P
+  EXPECT_EQ(doc["single_run_scored"], 3);
+  EXPECT_EQ(doc["single_run_right"], 2);  // the mixed shot's own run held
+  EXPECT_EQ(doc["errors"], 1);
+  const double p = *scans[2].p_fail;
+  EXPECT_NEAR(doc["brier_ours"].get<double>(), (1 - p) * (1 - p) / 3, 1e-12);
+  const int eq_wrong = (empirical_predicts_failure(shot) != true) + (empirical_predicts_failure(held) != false) +
+                       (empirical_predicts_failure(mixed) != true);
+  EXPECT_NEAR(doc["brier_equation"].get<double>(), eq_wrong / 3.0, 1e-12);
+  EXPECT_EQ(doc["shots"][2]["single_run"], "NP");
+  EXPECT_NE(report.markdown.find(".F[.]FF"), std::string::npos) << report.markdown;
+}
+
+// hvi validate whipple --transition-scan end to end on one shot (coarse, seconds): its grid runs
+// stored, the shot's own run among them, reused by the plain validation of the same shot.
+TEST(CampaignCli, ValidateWhippleTransitionScanScoresAShotByPFail) {
+  const fs::path dir = scratch("validate_scan");
+  const std::string db = (dir / "v.db").string();
+  const std::vector<std::string> common = {"validate", "whipple",    "--shot", "2053",  "--jobs",
+                                           "2",        "--db",       db,       "--set", "mesh.size_mm=1",
+                                           "--out",    dir.string(), "--json"};
+  std::vector<std::string> scan = common;
+  scan.insert(scan.end(), {"--transition-scan", "--scan-points", "3"});
+  ASSERT_EQ(run_hvi(scan, dir / "scan.json"), 0);
+  const json doc = json::parse(std::ifstream(dir / "scan.json"));
+  ASSERT_EQ(doc["shots"].size(), 1u);
+  const json& shot = doc["shots"][0];
+  EXPECT_EQ(shot["shot"], "2053");
+  ASSERT_EQ(shot["grid"].size(), 3u);
+  EXPECT_EQ(shot["grid"][1]["diameter_mm"], shot["diameter_mm"]);
+  ASSERT_TRUE(shot["p_fail"].is_number()) << shot.dump(2);
+  const double p = shot["p_fail"].get<double>();
+  if (p != 0.5) EXPECT_EQ(shot["ours"], p > 0.5 ? "P" : "NP");
+  EXPECT_EQ(shot["single_run"], shot["grid"][1]["outcome"] == "no_failure" ? "NP" : "P");
+  EXPECT_TRUE(fs::exists(dir / "whipple_scan.md"));
+  // The plain validation of the same shot finds its run stored (the grid's middle point).
+  ASSERT_EQ(run_hvi(common, dir / "plain.json"), 0);
+  const json plain = json::parse(std::ifstream(dir / "plain.json"));
+  EXPECT_EQ(plain["shots"][0]["outcome"], shot["grid"][1]["outcome"]);
+  std::ifstream err(dir / "plain.json.err");
+  const std::string progress((std::istreambuf_iterator<char>(err)), {});
+  EXPECT_NE(progress.find(", stored)"), std::string::npos) << progress;
 }
 
 // The run key (campaign/run_key.hpp) covers the scene, the material data it uses and the solver
