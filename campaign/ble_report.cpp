@@ -271,10 +271,12 @@ std::string ble_plot_svg(const BleCurve& curve) {
   if (curve.mesh_check)
     s << "<path d=\"M" << lx + 10 << "," << top + 128 << " l4,4 l-4,4 l-4,-4 z\" fill=\"white\" stroke=\"#555\"/>"
       << "<text x=\"" << lx + 26 << "\" y=\"" << top + 136 << "\">run at mesh / 2</text>\n";
-  if (!curve.transition_scan.is_null())
-    s << "<path d=\"M" << lx + 10 << "," << top + 144 << " v16\" stroke=\"#7b3fa0\" stroke-width=\"2\"/>"
-      << "<circle cx=\"" << lx + 10 << "\" cy=\"" << top + 152 << "\" r=\"4\" fill=\"#7b3fa0\"/>"
-      << "<text x=\"" << lx + 26 << "\" y=\"" << top + 156 << "\">d50, 90% interval</text>\n";
+  if (!curve.transition_scan.is_null()) {
+    const double y = top + (curve.mesh_check ? 152 : 132);  // below the mesh check's entry, if any
+    s << "<path d=\"M" << lx + 10 << "," << y - 8 << " v16\" stroke=\"#7b3fa0\" stroke-width=\"2\"/>"
+      << "<circle cx=\"" << lx + 10 << "\" cy=\"" << y << "\" r=\"4\" fill=\"#7b3fa0\"/>"
+      << "<text x=\"" << lx + 26 << "\" y=\"" << y + 4 << "\">d50, 90% interval</text>\n";
+  }
   s << "</g>\n</svg>\n";
   return s.str();
 }
