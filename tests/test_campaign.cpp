@@ -767,7 +767,9 @@ TEST(CampaignCli, ValidateWhippleTransitionScanScoresAShotByPFail) {
   EXPECT_EQ(shot["grid"][1]["diameter_mm"], shot["diameter_mm"]);
   ASSERT_TRUE(shot["p_fail"].is_number()) << shot.dump(2);
   const double p = shot["p_fail"].get<double>();
-  if (p != 0.5) EXPECT_EQ(shot["ours"], p > 0.5 ? "P" : "NP");
+  if (p != 0.5) {
+    EXPECT_EQ(shot["ours"], p > 0.5 ? "P" : "NP");
+  }
   EXPECT_EQ(shot["single_run"], shot["grid"][1]["outcome"] == "no_failure" ? "NP" : "P");
   EXPECT_TRUE(fs::exists(dir / "whipple_scan.md"));
   // The plain validation of the same shot finds its run stored (the grid's middle point).
