@@ -11,7 +11,9 @@
 // scored right when it is on the experiment's side of 1/2, and by the Brier score
 // mean (P - y)^2 (Brier 1950; y = 1 for a perforated wall), which the equation's 0/1 verdict gets as
 // its error rate. The grid is the campaigns' (transition_scan.hpp): n diameters over d (1 ± w), the
-// middle one the shot's own diameter, so the shot's single run is one of them.
+// middle one the shot's own diameter, so the shot's single run is one of them. Separated verdicts
+// (every hold below every failure) make the fit a step, and P is then 0 or 1: the grid saw no
+// scatter, and the Brier score takes the call at its word.
 #include <optional>
 #include <vector>
 
