@@ -117,17 +117,14 @@ int command_campaign(const std::vector<std::string>& args) {
     spec = load_campaign(path, overrides);
     // The flag asks for the default grid unless the document (or a --set) already gives one.
     if (transition_scan && !spec.transition_scan) spec.transition_scan = TransitionScanParams{};
-    // Velocities run at once, each one run at a time (a scan's points any number at once): their
-    // largest runs side by side.
+    // Runs in flight at once (max_runs_in_flight): their largest side by side.
     const CampaignCost cost = estimate_campaign_cost(spec);
     if (estimate) {
       std::cout << to_json(cost).dump(2) << std::endl;
       return exit_ok;
     }
     const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    const double at_once =
-        std::min<double>(jobs > 0 ? jobs : cores, static_cast<double>(spec.velocities_km_s.size()) *
-                                                      (spec.transition_scan ? spec.transition_scan->points : 1));
+    const double at_once = std::min(jobs > 0 ? jobs : cores, max_runs_in_flight(spec));
     // On a cluster the runs are the nodes' memory, not this machine's.
     if (const auto too_big = beyond_machine_memory(at_once * cost.run_memory_bytes);
         too_big && !force && executor_args.kind == "local")

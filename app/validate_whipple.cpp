@@ -68,7 +68,7 @@ int command_validate_whipple(const std::vector<std::string>& args) {
       else if (o.is("--oblique")) oblique = true;
       else if (o.is("--shot")) shot_ids.push_back(o.non_empty_value());
       else if (o.is_flag("--transition-scan")) scan = true;
-      else if (o.is("--scan-points")) scan_params.points = o.positive_int(101);
+      else if (o.is("--scan-points")) scan_params.points = o.integer_in(3, 101);
       else if (o.is("--scan-half-width")) scan_params.half_width_pct = o.positive_number(90);
       else o.unknown();
     }
@@ -84,7 +84,6 @@ int command_validate_whipple(const std::vector<std::string>& args) {
       }
       shots = std::move(chosen);
     }
-    if (scan_params.points < 3) throw ConfigError("--scan-points", "must be at least 3");
     if (scan) {
       std::vector<RealShot> variants;
       for (const RealShot& s : shots)
@@ -106,22 +105,16 @@ int command_validate_whipple(const std::vector<std::string>& args) {
   const int threads = resolve_jobs(jobs, shots.size());
   double wall_s = 0;
   const std::vector<RealShotResult> results = run_real_shots(shots, base, store.get(), threads, progress_line, wall_s);
-  if (scan) {
-    const RealShotsReport report = real_shots_scan_report(score_real_shot_scans(scan_shots, results, scan_params),
-                                                          scan_params, wall_s, threads, overrides);
-    write_atomically(fs::path(out_dir) / "whipple_scan.json", report.document.dump(2) + "\n");
-    write_atomically(fs::path(out_dir) / "whipple_scan.md", report.markdown);
-    if (as_json) std::cout << report.document.dump(2) << std::endl;
-    else std::cout << report.markdown;
-    return report.errors == 0 ? 0 : 1;
-  }
-  const RealShotsReport report =
-      oblique ? real_shots_report(results, wall_s, threads, overrides,
-                                  "reference/whipple_oblique_dev.csv (oblique shots, the angle from the plate normal "
-                                  "beside each; run in 3D as half models, the equation in its obliquity form)")
-              : real_shots_report(results, wall_s, threads, overrides);
-  write_atomically(fs::path(out_dir) / "whipple.json", report.document.dump(2) + "\n");
-  write_atomically(fs::path(out_dir) / "whipple.md", report.markdown);
+  const std::string shots_file =
+      oblique ? "reference/whipple_oblique_dev.csv (oblique shots, the angle from the plate normal beside each; run "
+                "in 3D as half models, the equation in its obliquity form)"
+              : development_shots_file;
+  const RealShotsReport report = scan ? real_shots_scan_report(score_real_shot_scans(scan_shots, results, scan_params),
+                                                               scan_params, wall_s, threads, overrides, shots_file)
+                                      : real_shots_report(results, wall_s, threads, overrides, shots_file);
+  const std::string stem = scan ? "whipple_scan" : "whipple";
+  write_atomically(fs::path(out_dir) / (stem + ".json"), report.document.dump(2) + "\n");
+  write_atomically(fs::path(out_dir) / (stem + ".md"), report.markdown);
   if (as_json) std::cout << report.document.dump(2) << std::endl;
   else std::cout << report.markdown;
   return report.errors == 0 ? 0 : 1;

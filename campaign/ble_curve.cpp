@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "campaign_spec.hpp"
+#include "json_values.hpp"
 #include "mesh_rule.hpp"
 #include "transition_scan.hpp"
 
@@ -11,8 +12,6 @@ namespace hvi {
 namespace {
 
 using nlohmann::json;
-
-json optional_json(const std::optional<double>& x) { return x ? json(*x) : json(); }
 
 // The stored anomalies (campaign_velocities.anomalies_json), as the campaign runner wrote them.
 std::vector<BleAnomaly> anomalies_from(const json& stored) {
@@ -221,10 +220,10 @@ json to_json(const BleMeshCheck& check) {
   for (const BleMeshCheckEnd& e : check.ends) {
     json end = to_json(e.run);
     end.erase("sequence");
-    end["verdict_changed"] = e.verdict_changed ? json(*e.verdict_changed) : json();
+    end["verdict_changed"] = value_or_null(e.verdict_changed);
     doc[e.end == BracketEnd::no_fail ? "d_no_fail" : "d_fail"] = std::move(end);
   }
-  doc["mesh_sensitive"] = check.mesh_sensitive ? json(*check.mesh_sensitive) : json();
+  doc["mesh_sensitive"] = value_or_null(check.mesh_sensitive);
   return doc;
 }
 
@@ -234,13 +233,13 @@ json to_json(const BleVelocity& v) {
   for (const BleEvaluation& e : v.evaluations) runs.push_back(to_json(e));
   json row = {{"velocity_km_s", v.velocity_km_s},
               {"state", to_string(v.state)},
-              {"d_c_mm", optional_json(v.d_c_mm)},
-              {"d_no_fail_mm", optional_json(v.d_no_fail_mm)},
-              {"d_fail_mm", optional_json(v.d_fail_mm)},
+              {"d_c_mm", value_or_null(v.d_c_mm)},
+              {"d_no_fail_mm", value_or_null(v.d_no_fail_mm)},
+              {"d_fail_mm", value_or_null(v.d_fail_mm)},
               {"runs", v.runs},
-              {"empirical_d_c_mm", optional_json(v.empirical_d_c_mm)},
+              {"empirical_d_c_mm", value_or_null(v.empirical_d_c_mm)},
               {"anomalies", std::move(anomalies)},
-              {"d_c_vs_empirical_pct", optional_json(v.d_c_vs_empirical_pct)},
+              {"d_c_vs_empirical_pct", value_or_null(v.d_c_vs_empirical_pct)},
               {"wall_s", v.wall_s},
               {"max_energy_error", v.max_energy_error},
               {"evaluations", std::move(runs)}};
@@ -262,8 +261,8 @@ json to_json(const BleTransition& t) {
           {"complete", t.complete},
           {"wall_s", t.wall_s},
           {"fit", to_json(t.fit)},
-          {"d50_vs_empirical_pct", optional_json(t.d50_vs_empirical_pct)},
-          {"covers_transition", t.covers_transition ? json(*t.covers_transition) : json()}};
+          {"d50_vs_empirical_pct", value_or_null(t.d50_vs_empirical_pct)},
+          {"covers_transition", value_or_null(t.covers_transition)}};
 }
 
 json to_json(const BleCurve& curve) {

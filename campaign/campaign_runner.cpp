@@ -176,6 +176,10 @@ RunOutcome verdict_of(const StoredRun& run) {
   return RunOutcome::errored("run has no outcome (is classify.enabled on?)");
 }
 
+int max_runs_in_flight(const CampaignSpec& spec) {
+  return static_cast<int>(spec.velocities_km_s.size()) * (spec.transition_scan ? spec.transition_scan->points : 1);
+}
+
 std::int64_t create_or_find_campaign(RunStore& store, const CampaignSpec& spec) {
   // A stored campaign with the same document is resumed unless another solver build made some of
   // its steps: its curve is that solver's, and replaying its steps would mix two solvers' outcomes
@@ -238,9 +242,8 @@ CampaignState run_campaign(RunStore& store, std::int64_t campaign_id, const Camp
     LocalExecutor local;
     RunExecutor& executor = options.executor ? *options.executor : local;
     const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    // Runs that can be in flight at once: one per velocity, or a scan's points per velocity. A
-    // cluster takes them all at once; here, `jobs` at a time.
-    const int max_parallel = static_cast<int>(work.size()) * (spec.transition_scan ? spec.transition_scan->points : 1);
+    // A cluster takes every run that can be in flight at once; here, `jobs` at a time.
+    const int max_parallel = max_runs_in_flight(spec);
     const int jobs = executor.runs_elsewhere() ? max_parallel : std::max(1, options.jobs > 0 ? options.jobs : cores);
     const int parallel_runs = std::min(jobs, max_parallel);
     // The cores are split between runs in parallel and threads per run: fewer parallel runs than

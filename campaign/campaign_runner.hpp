@@ -44,6 +44,11 @@ struct CampaignOptions {
 // or without an outcome is never an outcome).
 RunOutcome verdict_of(const StoredRun& run);
 
+// How many of the campaign's runs can be in flight at once: one per velocity (its search and its
+// mesh check go one run at a time), or a transition scan's points per velocity (they are
+// independent). The runner never has more; its memory check (hvi campaign) counts this many.
+int max_runs_in_flight(const CampaignSpec& spec);
+
 // Creates the campaign, or finds the stored one with the same resolved document (to_json hash)
 // whose steps this solver build made, so that repeating a command resumes or reuses it; atomic
 // against other processes on the same file (RunStore::find_or_create_campaign). Returns its id.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "json_values.hpp"
 #include "table.hpp"  // format
 
 namespace hvi {
@@ -127,20 +128,16 @@ double failure_probability(const FailureTransition& fit, double diameter_mm) {
   return 1.0 / (1.0 + std::exp(-(diameter_mm - *fit.d50_mm) / *fit.scale_mm));
 }
 
-namespace {
-nlohmann::json or_null(const std::optional<double>& x) { return x ? nlohmann::json(*x) : nlohmann::json(); }
-}  // namespace
-
 nlohmann::json to_json(const FailureTransition& f) {
   return {{"runs", f.runs},
           {"failures", f.failures},
-          {"d50_mm", or_null(f.d50_mm)},
-          {"d50_interval_90_mm", {or_null(f.d50_low_mm), or_null(f.d50_high_mm)}},
-          {"scale_mm", or_null(f.scale_mm)},
-          {"d10_mm", or_null(f.d10_mm)},
-          {"d90_mm", or_null(f.d90_mm)},
-          {"mixed_from_mm", or_null(f.mixed_from_mm)},
-          {"mixed_to_mm", or_null(f.mixed_to_mm)},
+          {"d50_mm", value_or_null(f.d50_mm)},
+          {"d50_interval_90_mm", {value_or_null(f.d50_low_mm), value_or_null(f.d50_high_mm)}},
+          {"scale_mm", value_or_null(f.scale_mm)},
+          {"d10_mm", value_or_null(f.d10_mm)},
+          {"d90_mm", value_or_null(f.d90_mm)},
+          {"mixed_from_mm", value_or_null(f.mixed_from_mm)},
+          {"mixed_to_mm", value_or_null(f.mixed_to_mm)},
           {"reversals", f.reversals},
           {"step", f.step},
           {"note", f.note}};

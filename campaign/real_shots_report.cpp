@@ -51,8 +51,8 @@ RealShotsReport real_shots_report(const std::vector<RealShotResult>& results, do
   for (const RealShotResult& r : results) {
     const bool eq = empirical_predicts_failure(r.shot);
     eq_right += eq == r.shot.perforated;
-    const bool ok = r.status == RunStatus::ok && r.outcome != Outcome::none && r.outcome != Outcome::error;
-    const bool ours = r.outcome == Outcome::perforation || r.outcome == Outcome::spall;
+    const bool ok = r.has_outcome();
+    const bool ours = r.fails();
     if (ok) {
       ++ours_scored;
       ours_right += ours == r.shot.perforated;
@@ -133,16 +133,11 @@ RealShotsReport real_shots_report(const std::vector<RealShotResult>& results, do
 
 namespace {
 
-bool has_outcome(const RealShotResult& r) {
-  return r.status == RunStatus::ok && r.outcome != Outcome::none && r.outcome != Outcome::error;
-}
-bool fails(const RealShotResult& r) { return r.outcome == Outcome::perforation || r.outcome == Outcome::spall; }
-
 // One mark per grid diameter, smallest first: F fails, . holds, E error; the shot's own in brackets.
 std::string verdict_strip(const RealShotScan& scan) {
   std::string s;
   for (const RealShotResult& r : scan.runs) {
-    const char mark = !has_outcome(r) ? 'E' : fails(r) ? 'F' : '.';
+    const char mark = !r.has_outcome() ? 'E' : r.fails() ? 'F' : '.';
     if (r.shot.diameter_mm == scan.shot.diameter_mm) s += std::string("[") + mark + "]";
     else s += mark;
   }
@@ -179,12 +174,12 @@ RealShotsReport real_shots_scan_report(const std::vector<RealShotScan>& scans, c
     for (const RealShotResult& r : scan.runs) {
       ++runs;
       shot_wall += r.wall_s;
-      errors += !has_outcome(r);
+      errors += !r.has_outcome();
       if (r.shot.diameter_mm == shot.diameter_mm) own = &r;
     }
-    if (own && has_outcome(*own)) {
+    if (own && own->has_outcome()) {
       ++single_scored;
-      single_right += fails(*own) == y;
+      single_right += own->fails() == y;
     }
     std::string ours = "-";
     if (!scan.p_fail) {
@@ -222,14 +217,14 @@ RealShotsReport real_shots_scan_report(const std::vector<RealShotScan>& scans, c
                     {"fit", to_json(scan.fit)},
                     {"p_fail", scan.p_fail ? json(*scan.p_fail) : json()},
                     {"ours", ours == "-" || ours == "1/2" ? json() : json(ours)},
-                    {"single_run", own && has_outcome(*own) ? json(perforation_text(fails(*own))) : json()},
+                    {"single_run", own && own->has_outcome() ? json(perforation_text(own->fails())) : json()},
                     {"equation", perforation_text(eq)},
                     {"wall_s", shot_wall}});
     md += printf_string("| %s | %s | %.2f | %.2f | %.1f | %.2f | %.3g | %s | %s | %s | %s | %s | %s | %.1f |\n",
                         shot.source.c_str(), shot.shot_id.c_str(), shot.velocity_km_s, shot.bumper_thickness_mm,
                         shot.standoff_mm, shot.wall_thickness_mm, shot.diameter_mm, perforation_text(y),
                         verdict_strip(scan).c_str(), scan.p_fail ? printf_string("%.2f", *scan.p_fail).c_str() : "-",
-                        ours.c_str(), own && has_outcome(*own) ? perforation_text(fails(*own)) : "-",
+                        ours.c_str(), own && own->has_outcome() ? perforation_text(own->fails()) : "-",
                         perforation_text(eq), shot_wall);
   }
   const int with_p = static_cast<int>(scans.size()) - no_p;

@@ -27,12 +27,12 @@ std::vector<RealShotScan> score_real_shot_scans(const std::vector<RealShot>& sho
     RealShotScan scan;
     scan.shot = shot;
     std::vector<TransitionPoint> points;
-    for (std::size_t k = 0; k < real_shot_scan_variants(shot, params).size(); ++k) {
-      if (next >= results.size()) throw std::logic_error("score_real_shot_scans: fewer results than variants");
+    const std::size_t variants = real_shot_scan_variants(shot, params).size();
+    if (results.size() - next < variants) throw std::logic_error("score_real_shot_scans: fewer results than variants");
+    for (std::size_t k = 0; k < variants; ++k) {
       const RealShotResult& r = results[next++];
       scan.runs.push_back(r);
-      if (r.status != RunStatus::ok || r.outcome == Outcome::none || r.outcome == Outcome::error) continue;
-      points.push_back({r.shot.diameter_mm, r.outcome == Outcome::perforation || r.outcome == Outcome::spall});
+      if (r.has_outcome()) points.push_back({r.shot.diameter_mm, r.fails()});
     }
     scan.fit = fit_failure_transition(points);
     if (scan.fit.d50_mm) {

@@ -23,6 +23,11 @@ struct RealShotResult {
   double wall_s = 0, energy_error = 0;
   bool reused = false;
   nlohmann::json evidence;  // the run's outcome evidence (null for no_failure): what the wall showed
+
+  // The run ended ok with an outcome (a run in error is never scored, SPEC §5).
+  bool has_outcome() const { return status == RunStatus::ok && outcome != Outcome::none && outcome != Outcome::error; }
+  // SPEC §5's failure: perforation or spall.
+  bool fails() const { return outcome == Outcome::perforation || outcome == Outcome::spall; }
 };
 
 // Every `every`-th shot of `all`, then at most the first `limit` of those (0: all of them).

@@ -6,10 +6,6 @@ namespace hvi::study {
 
 using nlohmann::json;
 
-json finite_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
-json value_or_null(const std::optional<double>& x) { return x && std::isfinite(*x) ? json(*x) : json(nullptr); }
-json value_or_null(const std::optional<bool>& b) { return b ? json(*b) : json(nullptr); }
-
 std::optional<double> json_number(const json& value) {
   if (!value.is_number()) return std::nullopt;
   const double x = value.get<double>();

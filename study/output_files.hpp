@@ -1,19 +1,16 @@
 #pragma once
-// JSON values in result files: null where a number is absent or not finite (JSON has no NaN; a
-// consumer must never mistake one for a measurement). The files are written with
-// write_atomically (common/atomic_write.hpp).
+// JSON values in result files: null where a number is absent or not finite (finite_or_null and
+// value_or_null, common/json_values.hpp). The files are written with write_atomically
+// (common/atomic_write.hpp).
 #include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "atomic_write.hpp"
+#include "json_values.hpp"
 
 namespace hvi::study {
-
-nlohmann::json finite_or_null(double x);
-nlohmann::json value_or_null(const std::optional<double>& x);
-nlohmann::json value_or_null(const std::optional<bool>& b);
 
 // Reading numbers back from result documents: the value when it is a finite number, else nullopt
 // (null, absent, or not a number).
