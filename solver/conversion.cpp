@@ -14,7 +14,9 @@ namespace {
 // the quad mapped bilinearly from [-1, 1]^2 (element nodes at (-1,-1), (1,-1), (1,1), (-1,1)) and
 // cut into n x n equal parametric cells. Each cell gives its centroid (r = Int r dA / A), its area
 // and its share of the element's volume Int r dA, which is its share of the mass (the one-point
-// element's density is uniform). A folded or non-convex quad, or n = 1, gives the one cell.
+// element's density is uniform). A folded or non-convex quad, one with a node across the axis
+// (r < 0: its sub-cells there have a negative ring volume, and would be particles of negative
+// mass; seen on a 3 x 3 Whipple wall at 8.75 mm, whose run then failed), or n = 1, gives the one cell.
 struct SubCell {
   double r, z, area, volume_fraction;
 };
@@ -22,7 +24,8 @@ struct SubCell {
 std::vector<SubCell> sub_cells(const double r[4], const double z[4], int n, double fallback_area) {
   const QuadGeometry g = quad_geometry(r, z);
   const bool positive = g.area > 0 && g.volume > 0;
-  if (n <= 1 || !positive || !quad_is_convex(r, z)) {
+  const bool across_axis = std::min({r[0], r[1], r[2], r[3]}) < 0.0;
+  if (n <= 1 || !positive || across_axis || !quad_is_convex(r, z)) {
     const double rc = positive ? g.volume / g.area : 0.25 * (r[0] + r[1] + r[2] + r[3]);
     return {{rc, 0.25 * (z[0] + z[1] + z[2] + z[3]), g.area > 0 ? g.area : fallback_area, 1.0}};
   }
@@ -150,6 +153,7 @@ void convert_failed_elements(State& s, const ConversionParams& params, FailedEle
       // the free space around it and lets it grow back to nominal (particle_contact.hpp).
       P.nominal_radius.push_back(0.5 * std::sqrt(c.area));
       P.axis_radius.push_back(sph_axis_radius(m * c.volume_fraction, m / elems.volume[e]));
+      P.contact_time_scale.push_back(1.0 / params.split);
       P.radius.push_back(0.0);
       P.energy.push_back(elems.energy[e] * c.volume_fraction);
       P.temperature.push_back(elems.temperature[e]);

@@ -108,13 +108,15 @@ int ParticleContact::particle_pairs(ParticleStore& P, double dt) {
         const double dr = P.r[j] - P.r[i], dz = P.z[j] - P.z[i];
         const double d2 = dr * dr + dz * dz, reach = P.radius[i] + P.radius[j];
         const double vr = P.vr[j] - P.vr[i], vz = P.vz[j] - P.vz[i];
+        // The pair's spring time: the finer particle's (ParticleStore::contact_time_scale).
+        const double dt_pair = dt_stiffness_ * std::min(P.contact_time_scale[i], P.contact_time_scale[j]);
         if (d2 >= reach * reach) {
           // Not touching: keep the step small enough that an approaching pair cannot jump in.
           const double d = std::sqrt(d2);
           const double closing = -(vr * dr + vz * dz) / d;
           if (closing > 0 && d - reach < closing * 2.0 * dt)
             dt_limit_ =
-                std::min({dt_limit_, kContactStepFraction * dt_stiffness_,
+                std::min({dt_limit_, kContactStepFraction * dt_pair,
                           params_.closing_fraction * std::min(P.nominal_radius[i], P.nominal_radius[j]) / closing});
           continue;
         }
@@ -135,7 +137,8 @@ int ParticleContact::particle_pairs(ParticleStore& P, double dt) {
         note_overlap(i, overlap);
         note_overlap(j, overlap);
         const double m_red = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
-        const PairForce f = contact_law(params_, overlap, nr, nz, vr, vz, m_red, dt, dt_stiffness_);
+        const PairForce f = contact_law(params_, overlap, nr, nz, vr, vz, m_red, dt, dt_pair);
+        loaded_spring_time_ = std::min(loaded_spring_time_, dt_pair);
         P.fr[j] += f.fr;
         P.fz[j] += f.fz;
         P.fr[i] -= f.fr;
@@ -270,11 +273,12 @@ int ParticleContact::particle_faces(ParticleStore& P, NodeStore& nodes, const Pe
         nr = pr / d;
         nz = pz / d;
       }
+      const double dt_spring = dt_stiffness_ * P.contact_time_scale[i];
       if (d >= a_i) {
         const double closing = -(vr * nr + vz * nz);
         if (closing > 0 && d - a_i < closing * 2.0 * dt)
-          dt_limit_ = std::min({dt_limit_, kContactStepFraction * dt_stiffness_,
-                                params_.closing_fraction * P.nominal_radius[i] / closing});
+          dt_limit_ = std::min(
+              {dt_limit_, kContactStepFraction * dt_spring, params_.closing_fraction * P.nominal_radius[i] / closing});
         continue;
       }
       const double m_face = na * nodes.mass[a] + nb * nodes.mass[b];
@@ -289,7 +293,8 @@ int ParticleContact::particle_faces(ParticleStore& P, NodeStore& nodes, const Pe
       note_overlap(i, overlap);
       this_face_[i] = face_key;
       const double m_red = P.mass[i] * m_face / (P.mass[i] + m_face);
-      const PairForce f = contact_law(params_, overlap, nr, nz, vr, vz, m_red, dt, dt_stiffness_);
+      const PairForce f = contact_law(params_, overlap, nr, nz, vr, vz, m_red, dt, dt_spring);
+      loaded_spring_time_ = std::min(loaded_spring_time_, dt_spring);
       P.fr[i] += f.fr;
       P.fz[i] += f.fz;
       nodes.fr[a] -= wa * f.fr;
@@ -383,6 +388,7 @@ int ParticleContact::apply(ParticleStore& particles, NodeStore& nodes, const Pen
   previous_dt_ = current_dt_ > 0 ? current_dt_ : dt;
   current_dt_ = dt;
   dt_limit_ = std::numeric_limits<double>::max();
+  loaded_spring_time_ = dt_stiffness;
   face_axial_by_part_.assign(surfaces.num_parts(), 0.0);
   pair_axial_by_part_.assign(surfaces.num_parts(), 0.0);
   if (particles.size() == 0) {
@@ -405,8 +411,9 @@ int ParticleContact::apply(ParticleStore& particles, NodeStore& nodes, const Pen
   const int touching =
       (params_.particle_pairs ? particle_pairs(particles, dt) : 0) + particle_faces(particles, nodes, surfaces, dt);
   // While springs are loaded or about to be, resolve each contact in about ten steps or more (the
-  // contact lasts pi / omega = pi dt_k / sqrt(s); at s = 0.4 that is ~5 dt_k, so dt <= dt_k / 2).
-  if (touching > 0) dt_limit_ = std::min(dt_limit_, kContactStepFraction * dt_stiffness_);
+  // contact lasts pi / omega = pi dt_k / sqrt(s); at s = 0.4 that is ~5 dt_k, so dt <= dt_k / 2),
+  // dt_k being the stiffest loaded spring's time.
+  if (touching > 0) dt_limit_ = std::min(dt_limit_, kContactStepFraction * loaded_spring_time_);
   return touching;
 }
 

@@ -44,7 +44,7 @@ class ParticleContact {
   // Adds contact forces to particles.fr/fz and to the nodes of the faces they touch (recording the
   // nodes' share in fr_contact/fz_contact like the solid contact). Returns the work rate bookkeeping
   // is done by the caller through the recorded forces. Returns the number of touching pairs.
-  // dt_stiffness sets k = s m* / dt_stiffness^2 (>= dt).
+  // dt_stiffness sets k = s m* / (dt_stiffness c)^2, c the finer particle's contact_time_scale.
   int apply(ParticleStore& particles, NodeStore& nodes, const PenaltyContact& surfaces, double dt, double dt_stiffness);
 
   // Faces exposed by a conversion at (r, z) (the converted cell's edges, within `reach`): particles
@@ -86,6 +86,7 @@ class ParticleContact {
   // per particle: the face it pressed on last step / this step (part << 32 | segment; -1: none)
   std::vector<long long> last_face_, this_face_;
   double previous_dt_ = 0, current_dt_ = 0;
+  double loaded_spring_time_ = 0;  // this step: the shortest spring time of a touching contact
   std::vector<std::array<double, 3>> new_faces_;
   std::vector<std::uint8_t> may_shrink_;
   double dt_limit_ = std::numeric_limits<double>::max();

@@ -72,6 +72,10 @@ struct ParticleStore {
   // The ring's smallest radius: where its section, at its element's density at conversion, just
   // reaches the axis, cbrt(m / (4 rho)) (sph_axis_radius). It turns there (advance_particles).
   std::vector<double> axis_radius;
+  // The particle's own wave-transit time as a fraction of its element's: 1/n for the n x n
+  // sub-particles of solver.particles_per_element, 1 for a whole element. Its springs use the
+  // reference step dt_k times this (particle_contact.hpp), so a finer grain is as stiff as its size.
+  std::vector<double> contact_time_scale;
   std::vector<double> energy;  // internal energy carried from the element (J per radian)
   std::vector<double> temperature;
   std::vector<int> part;  // origin part

@@ -112,6 +112,32 @@ TEST_P(Conversion, ConservesMassAndMomentumAndBooksErodedEnergy) {
 
 INSTANTIATE_TEST_SUITE_P(ParticlesPerElement, Conversion, ::testing::Values(1, 4, 9));
 
+// An element with a node pushed across the axis (r < 0; seen on a 3 x 3 Whipple wall) has
+// sub-cells of negative ring volume Int r dA: split n x n they would be particles of negative mass
+// (the 8.75 mm run that had them failed with a collapsed step). Such an element gives its one
+// particle, with the element's whole mass.
+TEST(Conversion, ElementAcrossTheAxisGivesOneParticleOfPositiveMass) {
+  Scene scene = test::blocks_scene("across the axis", 1.0);
+  scene.solver.particles_per_element = 9;
+  scene.parts = {block("block", 0.0, 1.0, 0.0, 1.0, 4, 4, EosKind::linear, StrengthKind::elastic)};
+  Simulation sim(scene, {});
+  sim.begin();
+  NodeStore& n = sim.state().nodes;
+  const auto& corner = sim.state().elems.nodes[0];  // the element at r = 0..0.25 mm, z = 0..0.25 mm
+  int axis_node = -1;
+  for (int k : corner)
+    if (n.r[k] == 0.0 && (axis_node < 0 || n.z[k] < n.z[axis_node])) axis_node = k;
+  ASSERT_GE(axis_node, 0);
+  n.r[axis_node] = -0.2e-3;  // still convex, positive area and volume, but reaching across the axis
+  const double element_mass = sim.state().elems.mass[0];
+  convert_elements(sim.state(), ConversionParams::from(sim.scene().solver), {0});
+  const ParticleStore& p = sim.state().particles;
+  ASSERT_EQ(p.size(), 1);
+  EXPECT_GT(p.mass[0], 0.0);
+  EXPECT_DOUBLE_EQ(p.mass[0], element_mass);
+  EXPECT_GT(p.r[0], 0.0);
+}
+
 namespace {
 
 // Two single-cell blocks flying at each other, converted to particles at once: a particle pair.
@@ -198,6 +224,54 @@ TEST(ParticleContact, ParticleBouncesOffAFace) {
               r.energy_error);
   ASSERT_GE(error_at_release, 0.0);
   EXPECT_LT(error_at_release, 0.01);
+}
+
+// A particle's spring against a face is k = s m* / tau^2, so it stops a particle arriving at v
+// within v tau / sqrt(s). With tau the reference step dt_k for every particle, the n x n
+// sub-particles of solver.particles_per_element (radius a / n) sank n times deeper relative to
+// their size, and under the pressure of the debris behind them fine particles were pushed through
+// the face into the wall's elements, which then no longer touched them. Each particle's tau is its
+// own wave-transit time, dt_k / n (ParticleStore::contact_time_scale), so a lone particle stops
+// within the same fraction of its radius at every grain. The three rows of a 3 x 3 element still
+// press their front row deeper than a lone particle (the rows behind stop on it): measured 2.3
+// times as deep relative to its radius, against 6.7 times (n = 3 times the pile's 2.2) before.
+TEST(ParticleContact, FinerGrainSinksNoDeeperIntoAFaceRelativeToItsSize) {
+  auto deepest_relative_penetration = [](int per_element) {
+    Scene scene = test::blocks_scene("grain on a face", 0.6);
+    scene.solver.particles_per_element = per_element;
+    auto ball = block("ball", 1.0, 1.25, 0.05, 0.3, 1, 1, EosKind::linear, StrengthKind::elastic);
+    ball.velocity_z = -2000.0;
+    auto plate = block("plate", 0.0, 3.0, -1.0, 0.0, 24, 8, EosKind::linear, StrengthKind::elastic);
+    scene.parts = {ball, plate};
+    Simulation sim(scene, {});
+    sim.begin();
+    convert_elements(sim.state(), ConversionParams::from(sim.scene().solver), {0});
+    const NodeStore& n = sim.state().nodes;
+    std::vector<int> face;  // the plate's front nodes, by radius
+    for (int i = 0; i < n.size(); ++i)
+      if (n.part[i] == 1 && std::abs(n.z[i]) < 1e-9) face.push_back(i);
+    std::sort(face.begin(), face.end(), [&](int a, int b) { return n.r[a] < n.r[b]; });
+    double deepest = 0;
+    while (sim.step()) {
+      const ParticleStore& p = sim.state().particles;
+      for (int i = 0; i < p.size(); ++i) {
+        // the face's height below the particle, interpolated between its two front nodes
+        auto hi = std::lower_bound(face.begin(), face.end(), p.r[i], [&](int k, double r) { return n.r[k] < r; });
+        if (hi == face.begin() || hi == face.end()) continue;
+        const int a = *(hi - 1), b = *hi;
+        const double t = (p.r[i] - n.r[a]) / (n.r[b] - n.r[a]);
+        const double z_face = (1 - t) * n.z[a] + t * n.z[b];
+        deepest = std::max(deepest, (p.nominal_radius[i] - (p.z[i] - z_face)) / p.nominal_radius[i]);
+      }
+    }
+    EXPECT_EQ(sim.finish().status, RunStatus::ok);
+    return deepest;
+  };
+  const double whole = deepest_relative_penetration(1), fine = deepest_relative_penetration(9);
+  std::printf("deepest penetration / nominal radius: 1 particle per element %.3f, 3 x 3 %.3f\n", whole, fine);
+  EXPECT_GT(whole, 0.05);  // it did press into the face
+  EXPECT_LT(fine / whole, 3.0);  // the pile's factor, not n times it
+  EXPECT_LT(fine, 0.3);  // far from the centre crossing the face (0.51 before)
 }
 
 // solver.face_load_split "mass": a particle on the plate's axis face loads the face's two nodes
