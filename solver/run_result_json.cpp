@@ -3,15 +3,15 @@
 #include <cmath>
 #include <optional>
 
+#include "json_values.hpp"
+
 namespace hvi {
 namespace {
 
 using nlohmann::json;
 
-json finite_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
-
 // A measurement the run did not make (or could not: non-finite) is null, never 0.
-json measured(const std::optional<double>& x) { return x ? finite_or_null(*x) : json(nullptr); }
+json measured(const std::optional<double>& x) { return value_or_null(x); }
 
 json ledger(const EnergyLedger& e) {
   return {{"kinetic_j", finite_or_null(e.kinetic)},     {"internal_j", finite_or_null(e.internal)},
