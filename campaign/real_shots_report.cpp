@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "json_values.hpp"
 #include "printf_string.hpp"
 
 namespace hvi {
@@ -215,7 +216,7 @@ RealShotsReport real_shots_scan_report(const std::vector<RealShotScan>& scans, c
                     {"experiment", perforation_text(y)},
                     {"grid", std::move(grid)},
                     {"fit", to_json(scan.fit)},
-                    {"p_fail", scan.p_fail ? json(*scan.p_fail) : json()},
+                    {"p_fail", value_or_null(scan.p_fail)},
                     {"ours", ours == "-" || ours == "1/2" ? json() : json(ours)},
                     {"single_run", own && own->has_outcome() ? json(perforation_text(own->fails())) : json()},
                     {"equation", perforation_text(eq)},

@@ -7,6 +7,7 @@
 #include "ble_curve.hpp"
 #include "campaign_runner.hpp"
 #include "campaign_spec.hpp"
+#include "json_values.hpp"
 
 namespace hvi::server {
 
@@ -63,9 +64,9 @@ std::optional<json> campaign_status(RunStore& store, std::int64_t campaign_id) {
       const BleVelocity& b = *found->second;
       row["state"] = to_string(b.state);
       row["runs"] = b.runs;
-      row["d_c_mm"] = b.d_c_mm ? json(*b.d_c_mm) : json();
-      row["d_no_fail_mm"] = b.d_no_fail_mm ? json(*b.d_no_fail_mm) : json();
-      row["d_fail_mm"] = b.d_fail_mm ? json(*b.d_fail_mm) : json();
+      row["d_c_mm"] = value_or_null(b.d_c_mm);
+      row["d_no_fail_mm"] = value_or_null(b.d_no_fail_mm);
+      row["d_fail_mm"] = value_or_null(b.d_fail_mm);
       if (b.empirical_d_c_mm) row["empirical_d_c_mm"] = *b.empirical_d_c_mm;
       for (const BleAnomaly& a : b.anomalies) row["anomalies"].push_back(to_json(a));
       if (b.mesh_check) row["mesh_check"] = to_json(*b.mesh_check);
