@@ -68,7 +68,7 @@ State initial_state(const Scene& scene, const std::vector<PartModel>& models) {
   const SolverSpec& sp = scene.solver;
   s.solid_contact =
       std::make_unique<PenaltyContact>(nodes, elems, static_cast<int>(scene.parts.size()), sp.contact_penalty,
-                                       sp.contact_damping, sp.contact_closing_fraction);
+                                       sp.contact_damping, sp.contact_closing_fraction, sp.contact_carry_angle_deg);
   ParticleContactParams pc;
   pc.penalty_scale = sp.particle_penalty;
   pc.friction = sp.friction;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 
 #include "penalty_spring.hpp"
 
@@ -27,11 +28,12 @@ double face_extent(const NodeStore& nodes, int a, int b, int c, int d) {
 }  // namespace
 
 PenaltyContact::PenaltyContact(const NodeStore& nodes, const ElementStore& elems, int num_parts, double penalty_scale,
-                               double damping_ratio, double closing_fraction)
+                               double damping_ratio, double closing_fraction, double carry_angle_deg)
     : surfaces_(num_parts),
       penalty_scale_(penalty_scale),
       damping_ratio_(damping_ratio),
-      closing_fraction_(closing_fraction) {
+      closing_fraction_(closing_fraction),
+      carry_cos_(carry_angle_deg > 0.0 ? std::cos(carry_angle_deg * std::numbers::pi / 180.0) : 2.0) {
   // Neighbour across each element edge (or -1), found once: the surfaces are then rebuilt from it
   // in linear time whenever elements convert.
   std::map<std::pair<int, int>, std::pair<int, int>> first_owner;  // edge -> (element, local edge)
@@ -234,13 +236,24 @@ int PenaltyContact::contact_pair(NodeStore& nodes, int slave_part, int master_pa
     const double closing = -((nodes.vr[n] - wa * nodes.vr[a] - wb * nodes.vr[b]) * best_nr +
                              (nodes.vz[n] - wa * nodes.vz[a] - wb * nodes.vz[b]) * best_nz);
     const SpringState previous{normal_force_[n], last_penetration_[n]};
-    const bool same = touching_prev_[n] && face_[n] == face;
+    bool same = touching_prev_[n] && face_[n] == face;
+    // solver.contact_carry_angle_deg (off by default, issue 12): a node that slid onto a
+    // neighbouring face (one sharing a node with its last) whose normal is within that angle of the
+    // last one's keeps its spring, since the compression it stored lies along nearly the same normal.
+    // Restarting it there drops the node's force to zero for a step wherever a surface slides over a
+    // flat one, as the projectile's front does over the bumper (bench/bench_interface_noise).
+    if (!same && touching_prev_[n] && face_nr_[n] * best_nr + face_nz_[n] * best_nz > carry_cos_) {
+      const int pa = static_cast<int>(face_[n] >> 32), pb = static_cast<int>(face_[n] & 0xffffffff);
+      same = pa == a || pa == b || pb == a || pb == b;
+    }
     SpringState now;
     const double force =
         incremental_spring_force(same ? &previous : nullptr, now, penetration, closing,
                                  penalty_scale_ * m_reduced / (dt * dt), m_reduced, damping_ratio_, dt);
     touching_[n] = 1;
     face_[n] = face;
+    face_nr_[n] = best_nr;
+    face_nz_[n] = best_nz;
     normal_force_[n] = now.force;
     last_penetration_[n] = now.penetration;
     const double f_r = force * best_nr, f_z = force * best_nz;
@@ -275,6 +288,8 @@ int PenaltyContact::apply(NodeStore& nodes, double dt) {
     normal_force_.assign(nodes.size(), 0.0);
     last_penetration_.assign(nodes.size(), 0.0);
     face_.assign(nodes.size(), -1);
+    face_nr_.assign(nodes.size(), 0.0);
+    face_nz_.assign(nodes.size(), 0.0);
   }
   touching_prev_.swap(touching_);
   touching_.assign(nodes.size(), 0);

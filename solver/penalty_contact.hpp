@@ -26,8 +26,9 @@ struct ContactSurface {
 
 class PenaltyContact {
  public:
+  // carry_angle_deg: solver.contact_carry_angle_deg (0: a node's spring restarts on every new face).
   PenaltyContact(const NodeStore& nodes, const ElementStore& elems, int num_parts, double penalty_scale,
-                 double damping_ratio, double closing_fraction);
+                 double damping_ratio, double closing_fraction, double carry_angle_deg = 0.0);
 
   // Adds contact forces to nodes.fr/fz and records them in fr_contact/fz_contact (which it zeroes
   // first for the surface nodes). dt is the step about to be taken. Returns the number of penetrating nodes.
@@ -65,9 +66,11 @@ class PenaltyContact {
   // The face each node touched, by its two node ids (a << 32 | b): segment indices change
   // whenever the surfaces are rebuilt, node ids never do.
   std::vector<std::int64_t> face_;
+  std::vector<double> face_nr_, face_nz_;  // and that face's outward normal
   double penalty_scale_;
   double damping_ratio_;
   double closing_fraction_;
+  double carry_cos_;  // cos of the carry angle; above 1 when off
   double local_dt_limit_ = std::numeric_limits<double>::max();
   std::vector<double> median_extent_;  // per part: median face_extent over its faces
   std::vector<double> axial_force_by_part_;

@@ -74,6 +74,9 @@ struct SolverSpec {
   double contact_penalty = 0.4;  // s in k = s m* / dt^2: the smallest that carries a 6.7 km/s shock (tests)
   double contact_damping = 0.0;  // solid contact dashpot, fraction of critical damping
   double contact_closing_fraction = 0.4;  // no node closes more than this fraction of an element per step
+  // A solid contact node that slides onto a neighbouring face within this angle of its last keeps
+  // its spring (degrees; 0 = off: every new face starts a new one). Axisymmetric path only.
+  double contact_carry_angle_deg = 0.0;
   bool failure = true;  // Cockcroft–Latham and temperature failure, conversion to particles
   double friction = 0.01;  // Coulomb coefficient of particle contact (static = dynamic)
   // Particle contact dashpot, fraction of critical damping. Critical by default: a rigid particle

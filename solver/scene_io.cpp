@@ -176,6 +176,7 @@ SolverSpec read_solver(ObjectReader r) {
   s.contact_penalty = r.number("contact_penalty", s.contact_penalty, gt_le(0, 4));
   s.contact_damping = r.number("contact_damping", s.contact_damping, ge_le(0, 1));
   s.contact_closing_fraction = r.number("contact_closing_fraction", s.contact_closing_fraction, gt_le(0, 1));
+  s.contact_carry_angle_deg = r.number("contact_carry_angle_deg", s.contact_carry_angle_deg, ge_le(0, 60));
   s.failure = r.boolean("failure", s.failure);
   s.friction = r.number("friction", s.friction, ge_le(0, 1));
   s.particle_damping = r.number("particle_damping", s.particle_damping, ge_le(0, 1));
@@ -353,6 +354,8 @@ Scene scene_from_json(const json& root, const std::string& default_name) {
                         "\"sph\" debris is axisymmetric only; the 3D formulation has DES spheres");
     if (scene.solver.face_load_split == FaceLoadSplit::mass)
       throw ConfigError("solver.face_load_split", "\"mass\" is axisymmetric only");
+    if (scene.solver.contact_carry_angle_deg > 0.0)
+      throw ConfigError("solver.contact_carry_angle_deg", "is axisymmetric only");
   }
   const bool can_impact = has_projectile && has_target;
   // the sphere closes the gap along the plate normal at its normal speed

@@ -338,6 +338,14 @@ TEST(ConfigScene, StructuralRulesEnforced) {
       },
       "solver.face_load_split", "axisymmetric only");
   expect_scene_refused([](json& s) { s["solver"]["face_load_split"] = "area"; }, "solver.face_load_split", "");
+  expect_scene_refused(
+      [](json& s) {
+        s["formulation"] = "3d";
+        s["solver"]["contact_carry_angle_deg"] = 30;
+      },
+      "solver.contact_carry_angle_deg", "axisymmetric only");
+  expect_scene_refused([](json& s) { s["solver"]["contact_carry_angle_deg"] = 75; }, "solver.contact_carry_angle_deg",
+                       "");
   expect_scene_refused([](json& s) { s["target"].erase("thickness_mm"); }, "target.thickness_mm", "is required");
   expect_scene_refused(
       [](json& s) {

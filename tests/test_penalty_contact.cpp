@@ -122,6 +122,32 @@ TEST(PenaltyContact, NodeOnAVertexKeepsItsFaceWhenTheShallowestFaceFlips) {
   EXPECT_NEAR(second / first, 1.0, 1e-5);
 }
 
+// solver.contact_carry_angle_deg (issue 12): a node pushing on a flat surface that slides across a
+// vertex onto the next face keeps its spring when the two faces' normals are within the angle,
+// and restarts it (from zero force, as it does not close any further) when the option is off,
+// the default. Restarting drops the force of every node a sliding surface carries over a vertex
+// for that step (bench/bench_interface_noise).
+TEST(PenaltyContact, ANodeSlidingOntoACoplanarFaceKeepsItsSpringOnlyWhenCarried) {
+  constexpr double dt = 1e-8, step = 1e-7, mm = 1e-3;
+  for (double carry_deg : {0.0, 30.0}) {
+    Blocks b = blocks(step);
+    b.nodes.vz[8] = b.nodes.vz[9] = -step / dt;
+    PenaltyContact contact(b.nodes, b.elems, 2, 0.4, 0.0, 0.4, carry_deg);
+    block_push(contact, b.nodes, dt);
+    const double first = b.nodes.fz_contact[8];
+    ASSERT_GT(first, 0.0);
+    // The block slides 0.4 mm toward the axis: node 8 goes from plate face 6-7 (r in [2, 3] mm)
+    // onto face 5-6 (r in [1, 2] mm), flat like it, at the same depth.
+    for (int n : {8, 11}) b.nodes.r[n] = 1.8 * mm;
+    for (int n : {9, 10}) b.nodes.r[n] = 2.4 * mm;
+    b.nodes.vz[8] = b.nodes.vz[9] = 0.0;
+    block_push(contact, b.nodes, dt);
+    const double second = b.nodes.fz_contact[8];
+    if (carry_deg > 0.0) EXPECT_NEAR(second / first, 1.0, 1e-9);
+    else EXPECT_NEAR(second / first, 0.0, 1e-9);
+  }
+}
+
 // The run that exposed it: a 4.66 mm sphere at 1 km/s on the Whipple bumper, a campaign run of
 // docs/results. With the face kept by its list index it stopped at 3.5 us after impact with
 // "contact created energy" (5 % of the impact energy); the first 8 us now end ok, and the ledger
