@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
       impact_speed, end_s * 1e6, up);
   std::printf("%6s %8s %8s | %21s | %21s | %21s | %18s\n", "h_mm", "damping", "status", "r<0.5mm rms/max v_r",
               "r<1mm rms/max v_r", "r<3mm rms/max v_r", "interface rms dv_z");
-  for (double h_mm : {0.25, 0.125})
+  for (double h_mm : {0.25, 0.125, 0.0625})
     for (double damping : dampings) {
       hvi::Scene scene;
       scene.name = "interface-noise";
@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
       hvi::Simulation sim(scene, {});
       const hvi::RunResult r = sim.run();
       const hvi::NodeStore& n = sim.state().nodes;
-      std::printf("%6.3f %8.2f %8s", h_mm, damping, std::string(to_string(r.status)).c_str());
+      std::printf("%6.4f %8.2f %8s", h_mm, damping, std::string(to_string(r.status)).c_str());
       for (double r_max : {0.5e-3, 1e-3, 3e-3}) {
         double sum2 = 0, largest = 0;
         int count = 0;
