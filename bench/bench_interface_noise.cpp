@@ -11,6 +11,7 @@
 //   bench_interface_noise [contact_damping values...]      (default: 0)
 //   HVI_BENCH_PENALTY=s bench_interface_noise ...           (the contact penalty s instead of 0.4)
 //   HVI_BENCH_CARRY=deg bench_interface_noise ...           (solver.contact_carry_angle_deg)
+//   HVI_BENCH_CLOSING=f bench_interface_noise ...           (solver.contact_closing_fraction, 0.4)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -64,6 +65,7 @@ int main(int argc, char** argv) {
       scene.solver.contact_damping = damping;
       if (const char* p = std::getenv("HVI_BENCH_PENALTY")) scene.solver.contact_penalty = std::atof(p);
       if (const char* c = std::getenv("HVI_BENCH_CARRY")) scene.solver.contact_carry_angle_deg = std::atof(c);
+      if (const char* c = std::getenv("HVI_BENCH_CLOSING")) scene.solver.contact_closing_fraction = std::atof(c);
       hvi::PartSpec flyer = plate("flyer", 10.0, 0.0, 2.0, h_mm);
       flyer.velocity_z = -impact_speed;
       // the target is wider than the flyer, so its edge stays out of the first 0.3 us
