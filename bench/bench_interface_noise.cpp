@@ -55,6 +55,10 @@ int main(int argc, char** argv) {
       impact_speed, end_s * 1e6, up);
   std::printf("%6s %8s %8s | %21s | %21s | %21s | %18s\n", "h_mm", "damping", "status", "r<0.5mm rms/max v_r",
               "r<1mm rms/max v_r", "r<3mm rms/max v_r", "interface rms dv_z");
+  hvi::SolverSpec solver;  // the defaults, with the environment's overrides read once
+  if (const char* p = std::getenv("HVI_BENCH_PENALTY")) solver.contact_penalty = std::atof(p);
+  if (const char* c = std::getenv("HVI_BENCH_CARRY")) solver.contact_carry_angle_deg = std::atof(c);
+  if (const char* c = std::getenv("HVI_BENCH_CLOSING")) solver.contact_closing_fraction = std::atof(c);
   for (double h_mm : {0.25, 0.125, 0.0625})
     for (double damping : dampings) {
       hvi::Scene scene;
@@ -62,10 +66,8 @@ int main(int argc, char** argv) {
       scene.time.relative_to_impact = false;
       scene.time.end = end_s;
       scene.output.hdf5 = false;
+      scene.solver = solver;
       scene.solver.contact_damping = damping;
-      if (const char* p = std::getenv("HVI_BENCH_PENALTY")) scene.solver.contact_penalty = std::atof(p);
-      if (const char* c = std::getenv("HVI_BENCH_CARRY")) scene.solver.contact_carry_angle_deg = std::atof(c);
-      if (const char* c = std::getenv("HVI_BENCH_CLOSING")) scene.solver.contact_closing_fraction = std::atof(c);
       hvi::PartSpec flyer = plate("flyer", 10.0, 0.0, 2.0, h_mm);
       flyer.velocity_z = -impact_speed;
       // the target is wider than the flyer, so its edge stays out of the first 0.3 us

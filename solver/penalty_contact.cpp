@@ -25,6 +25,14 @@ double face_extent(const NodeStore& nodes, int a, int b, int c, int d) {
                              (nodes.r[d] - nodes.r[b]) * (nodes.z[c] - nodes.z[a]));
   return length > 0 ? std::min(length, std::abs(area) / length) : 0.0;
 }
+
+// A face's key by its two node ids, a << 32 | b (PenaltyContact::face_), and whether a keyed face
+// shares a node with face a -> b.
+std::int64_t face_key(int a, int b) { return (static_cast<std::int64_t>(a) << 32) | static_cast<std::uint32_t>(b); }
+bool shares_a_node(std::int64_t key, int a, int b) {
+  const int ka = static_cast<int>(key >> 32), kb = static_cast<int>(key & 0xffffffff);
+  return ka == a || ka == b || kb == a || kb == b;
+}
 }  // namespace
 
 PenaltyContact::PenaltyContact(const NodeStore& nodes, const ElementStore& elems, int num_parts, double penalty_scale,
@@ -204,7 +212,7 @@ int PenaltyContact::contact_pair(NodeStore& nodes, int slave_part, int master_pa
         if (closing > 0) local_dt_limit_ = std::min(local_dt_limit_, closing_fraction_ * segment_extent_[s] / closing);
       }
       if (gap >= 0.0 || -gap > segment_depth_[s] || kept) continue;
-      const bool is_previous = ((static_cast<std::int64_t>(a) << 32) | static_cast<std::uint32_t>(b)) == previous_face;
+      const bool is_previous = face_key(a, b) == previous_face;
       if (!is_previous && gap <= best_gap) continue;
       kept = is_previous;
       best = s;
@@ -229,7 +237,7 @@ int PenaltyContact::contact_pair(NodeStore& nodes, int slave_part, int master_pa
     // normal whose compression never stored it (the Whipple and tiny-element contact runs stop
     // with "contact created energy").
     const double penetration = -best_gap;
-    const std::int64_t face = (static_cast<std::int64_t>(a) << 32) | static_cast<std::uint32_t>(b);
+    const std::int64_t face = face_key(a, b);
     // A new contact, or one that slid onto another face, starts a new spring (penalty_spring.hpp).
     // Normal dashpot while touching (a fraction of critical damping): calms the contact's own
     // chatter; its work is dissipated and booked with the contact energy.
@@ -242,10 +250,8 @@ int PenaltyContact::contact_pair(NodeStore& nodes, int slave_part, int master_pa
     // last one's keeps its spring, since the compression it stored lies along nearly the same normal.
     // Restarting it there drops the node's force to zero for a step wherever a surface slides over a
     // flat one, as the projectile's front does over the bumper (bench/bench_interface_noise).
-    if (!same && touching_prev_[n] && face_nr_[n] * best_nr + face_nz_[n] * best_nz > carry_cos_) {
-      const int pa = static_cast<int>(face_[n] >> 32), pb = static_cast<int>(face_[n] & 0xffffffff);
-      same = pa == a || pa == b || pb == a || pb == b;
-    }
+    if (!same && touching_prev_[n] && face_nr_[n] * best_nr + face_nz_[n] * best_nz > carry_cos_)
+      same = shares_a_node(face_[n], a, b);
     SpringState now;
     const double force =
         incremental_spring_force(same ? &previous : nullptr, now, penetration, closing,
