@@ -1,7 +1,9 @@
 // Tier 1 (analytic) and tier 2 (conservation) checks of the explicit axisymmetric solver in motion.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "equation_of_state.hpp"
@@ -119,10 +121,18 @@ void check_flyer_plate(double impact_speed, double end_us, double depth_min_mm, 
   Simulation sim(scene, {});
   const RunResult r = sim.run();
   ASSERT_EQ(r.status, RunStatus::ok) << r.error;
-  // Average the pressure of target elements between the two depths: behind the shock front and
-  // ahead of the release from the flyer's rear face at the end time.
+  // Average the pressure of target elements between the two depths below the target's impact face
+  // where it is now: behind the shock front and ahead of the release from the flyer's rear face at
+  // the end time. Measured from the moving face, not from z = 0: at 6.7 km/s the face has moved
+  // 2 mm by 0.6 us, and a window fixed in space took in the elements at the face, whose extra
+  // entropy is the viscosity's wall heating at the impact plane (Noh 1987), not the Hugoniot state;
+  // it grows as the step shrinks (printed below, not judged).
   const ElementStore& e = sim.state().elems;
   const NodeStore& n = sim.state().nodes;
+  double face_z = -std::numeric_limits<double>::max();
+  for (int i = 0; i < n.size(); ++i)
+    if (n.part[i] == 1) face_z = std::max(face_z, n.z[i]);
+  double face_temperature = 0;  // the hottest target element within 0.2 mm of the face
   double sum = 0, particle_velocity = 0, temperature = 0;
   int count = 0;
   for (int k = 0; k < e.size(); ++k) {
@@ -133,7 +143,8 @@ void check_flyer_plate(double impact_speed, double end_us, double depth_min_mm, 
       zc += 0.25 * n.z[i];
       vz += 0.25 * n.vz[i];
     }
-    if (rc > 4e-3 || zc < -depth_max_mm * 1e-3 || zc > -depth_min_mm * 1e-3) continue;
+    if (zc > face_z - 0.2e-3) face_temperature = std::max(face_temperature, e.temperature[k]);
+    if (rc > 4e-3 || zc < face_z - depth_max_mm * 1e-3 || zc > face_z - depth_min_mm * 1e-3) continue;
     sum += e.pressure[k];
     temperature += e.temperature[k];
     particle_velocity += -vz;
@@ -151,16 +162,18 @@ void check_flyer_plate(double impact_speed, double end_us, double depth_min_mm, 
   const PartModel model = part_models(scene)[1];
   const double t_h = hugoniot_temperature(model.eos, model.specific_heat, 293.0, hugoniot);
   const double t_measured = temperature / count;
-  std::printf("V %.0f m/s: plateau temperature %.0f K, Hugoniot temperature %.0f K (%.2f%%)\n", impact_speed,
-              t_measured, t_h, 100 * (t_measured / t_h - 1));
+  std::printf(
+      "V %.0f m/s: plateau temperature %.0f K, Hugoniot temperature %.0f K (%.2f%%); at the impact face %.0f K\n",
+      impact_speed, t_measured, t_h, 100 * (t_measured / t_h - 1), face_temperature);
   EXPECT_NEAR(t_measured, t_h, 0.05 * (t_h - 293.0));
 }
 }  // namespace
 
 TEST(Verification, FlyerPlateHugoniotPressure) { check_flyer_plate(2000.0, 1.0, 1.5, 4.0); }
 
-// At 6.7 km/s: Us = 9.9 km/s, so at 0.6 us the shock is ~4.3 mm deep (the compressed flyer's
-// release has not reached 1.0-3.0 mm yet).
+// At 6.7 km/s: Us = 9.9 km/s and u_p = 3.35 km/s, so at 0.6 us the shock is 5.9 mm below the
+// target's original face and 3.9 mm below the face where it is now (the window 1.0-3.0 mm below it
+// is shocked, and the compressed flyer's release has not reached it yet).
 TEST(Verification, HypervelocityFlyerPlateHugoniotPressure) { check_flyer_plate(6700.0, 0.6, 1.0, 3.0); }
 
 // The same shots 10 mm wide (40 radial cells instead of 2). Two width dependences of the penalty
