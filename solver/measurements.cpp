@@ -38,6 +38,9 @@ double leading_half_velocity(std::vector<MassPiece>& pieces, double mass) {
   std::sort(pieces.begin(), pieces.end(), [](const MassPiece& a, const MassPiece& b) { return a.advance > b.advance; });
   double lead_mass = 0, lead_momentum = 0;
   for (const MassPiece& q : pieces) {
+    // A node whose elements have all converted carries no mass but keeps moving with the last
+    // velocity it had: it may lead without counting (it once ended the sum at zero mass, 0/0).
+    if (!(q.mass > 0.0)) continue;
     const double share = std::min(q.mass, 0.5 * mass - lead_mass);
     if (share <= 0.0) break;
     lead_mass += share;

@@ -11,6 +11,14 @@
 
 using namespace hvi;
 
+// A massless piece ahead of the rest (a node whose elements have all converted, as in the grazing
+// thin-bumper case under a small closing step) neither counts nor ends the sum: the leading half is
+// that of the pieces with mass.
+TEST(Measurements, LeadingHalfSkipsMasslessPiecesAhead) {
+  std::vector<MassPiece> pieces = {{5.0, 0.0, 900.0}, {2.0, 1.0, 100.0}, {1.0, 1.0, 60.0}, {0.0, 2.0, 20.0}};
+  EXPECT_DOUBLE_EQ(leading_half_velocity(pieces, 4.0), 80.0);  // (1 x 100 + 1 x 60) / 2
+}
+
 TEST(Measurements, ResidualIsTheLeadingHalfComTheCentreOfMassFrontTheLeadingMaterial) {
   const Scene scene =
       load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/piekutowski/4-1360.json",
