@@ -110,7 +110,7 @@ std::vector<PartMesh> part_meshes(const Scene& scene) {
       case Shape::plate: {
         double fine = scene.mesh.fine_radius;
         if (fine <= 0) fine = projectile_diameter > 0 ? 1.5 * projectile_diameter : p.radius;
-        meshes.push_back(plate_mesh(p, scene.mesh, fine));
+        meshes.push_back(plate_mesh(p, plate_mesh_spec(scene.mesh, p), fine));
         break;
       }
       case Shape::block: meshes.push_back(block_mesh(p)); break;

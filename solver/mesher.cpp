@@ -311,7 +311,7 @@ Mesh build_mesh(const Scene& scene) {
       case Shape::plate: {
         double fine = scene.mesh.fine_radius;
         if (fine <= 0) fine = projectile_diameter > 0 ? 1.5 * projectile_diameter : p.radius;
-        add_plate(mesh, k, p.thickness, p.radius, p.front_z, scene.mesh, fine);
+        add_plate(mesh, k, p.thickness, p.radius, p.front_z, plate_mesh_spec(scene.mesh, p), fine);
         break;
       }
       case Shape::block: add_block(mesh, k, p.r_min, p.r_max, p.z_min, p.z_max, p.cells_r, p.cells_z); break;

@@ -1,6 +1,7 @@
 #pragma once
 // A scene: what one run simulates (SPEC §3, §8). Built from JSON by load_scene (scene_io.hpp);
 // the solver only ever sees this struct. Lengths in metres, velocities in m/s, times in seconds.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,9 @@ struct PartSpec {
   double obliquity = 0;
   bool confine_radial = false;  // v_r = 0 on every node (laterally confined: 1D strain)
   bool fix_outer_edge = false;  // plate: nodes of the front-facing outer edge fixed in z (SPEC §1)
+  // plate: its own fine-zone element edge (0: mesh.size). An experiment of issue 12: which plate's
+  // mesh moves the Whipple verdict, the bumper's (the debris grain) or the rear wall's.
+  double mesh_size = 0;
 };
 
 struct MeshSpec {
@@ -49,6 +53,16 @@ struct MeshSpec {
   double growth = 1.08;  // plate: ratio of successive radial element widths beyond the fine zone
   double max_size = 2e-3;  // plate: coarsest radial element width
 };
+
+// The mesh spec a plate is meshed with: `mesh`, with the plate's own size where it has one.
+inline MeshSpec plate_mesh_spec(const MeshSpec& mesh, const PartSpec& plate) {
+  MeshSpec spec = mesh;
+  if (plate.mesh_size > 0) {
+    spec.size = plate.mesh_size;
+    spec.max_size = std::max(spec.max_size, spec.size);
+  }
+  return spec;
+}
 
 // What a converted element becomes (SPEC §1): a rigid discrete element that interacts only through
 // contact (the published method), or an SPH particle that keeps the element's stress and material

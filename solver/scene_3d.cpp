@@ -58,7 +58,7 @@ Scene3 scene_3d(const Scene& scene) {
       case Shape::plate: {
         double fine = scene.mesh.fine_radius;
         if (fine <= 0) fine = projectile ? 1.5 * projectile->diameter : p.radius;
-        add_plate_3d(s3.mesh, k, p.thickness, p.radius, p.front_z, scene.mesh, fine, symmetry);
+        add_plate_3d(s3.mesh, k, p.thickness, p.radius, p.front_z, plate_mesh_spec(scene.mesh, p), fine, symmetry);
         s3.velocity.push_back({0.0, 0.0, p.velocity_z});
         if (p.fix_outer_edge) {  // SPEC §1: the front-facing outer edge held in the impact direction
           const double tol = 1e-9 * std::max(p.radius, p.thickness);

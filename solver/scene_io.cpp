@@ -123,6 +123,7 @@ PartSpec read_plate(ObjectReader r, const std::string& name, double front_z, dou
   if (standoff) *standoff = r.number("standoff_mm", gt_le(0, 2000)) * mm;
   p.front_z = front_z - (standoff ? *standoff : 0.0);
   p.fix_outer_edge = r.boolean("fix_outer_edge", true);  // SPEC §1 boundary condition
+  p.mesh_size = r.number("mesh_size_mm", 0.0, ge_le(0, 50)) * mm;
   r.finish();
   return p;
 }

@@ -369,6 +369,36 @@ TEST(Mesher, ProjectileSizeMeshesOnlyTheSphere) {
   EXPECT_LT(coarse_sphere.num_elems(), fine_sphere.num_elems());
 }
 
+// A plate's own mesh_size meshes that plate alone; the other plate keeps mesh.size, and the
+// plate's coarsest width is never below its own size.
+TEST(Mesher, PlateMeshSizeMeshesOnlyThatPlate) {
+  Scene scene;
+  PartSpec bumper;
+  bumper.shape = Shape::plate;
+  bumper.thickness = 0.8e-3;
+  bumper.radius = 20e-3;
+  bumper.front_z = 0.0;
+  PartSpec wall = bumper;
+  wall.thickness = 3.2e-3;
+  wall.front_z = -100e-3;
+  wall.mesh_size = 0.125e-3;
+  scene.parts = {bumper, wall};
+  scene.mesh.size = 0.25e-3;
+
+  const Mesh mesh = build_mesh(scene);
+  MeshSpec fine = scene.mesh;
+  fine.size = 0.125e-3;
+  Mesh bumper_alone, wall_alone;
+  add_plate(bumper_alone, 0, bumper.thickness, bumper.radius, bumper.front_z, scene.mesh, bumper.radius);
+  add_plate(wall_alone, 1, wall.thickness, wall.radius, wall.front_z, fine, wall.radius);
+  EXPECT_EQ(std::count(mesh.elem_part.begin(), mesh.elem_part.end(), 0), bumper_alone.num_elems());
+  EXPECT_EQ(std::count(mesh.elem_part.begin(), mesh.elem_part.end(), 1), wall_alone.num_elems());
+  EXPECT_EQ(wall_alone.num_elems(), 160 * 26);  // 20 mm / 0.125 mm across, 3.2 mm / 0.125 mm through
+  EXPECT_EQ(plate_mesh_spec(scene.mesh, bumper).size, scene.mesh.size);  // 0: the scene's size
+  wall.mesh_size = 5e-3;  // coarser than max_size (2 mm)
+  EXPECT_EQ(plate_mesh_spec(scene.mesh, wall).max_size, 5e-3);
+}
+
 // ~100k-element meshes are built in milliseconds (the mesher is never the bottleneck of a run).
 TEST(Mesher, LargeMeshIsFast) {
   const double size = kProjectileDiameter / 400;  // ~94k elements

@@ -57,6 +57,7 @@ TEST(RunCost, ElementsAndNodesAreTheMeshers) {
       {"monolithic", {}},
       {"whipple", {}},
       {"whipple", {"mesh.projectile_size_mm=0.1", "projectile.diameter_mm=1.3"}},
+      {"whipple", {"rear_wall.mesh_size_mm=0.125"}},  // one plate on its own mesh
   };
   for (const auto& [name, overrides] : cases) {
     const hvi::Scene scene = scene_with(name, overrides);
