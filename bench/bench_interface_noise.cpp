@@ -19,27 +19,17 @@
 #include <string>
 #include <vector>
 
-#include "material_io.hpp"
+#include "../tests/test_support.hpp"
 #include "scene.hpp"
 #include "simulation.hpp"
 
 namespace {
 
+// A uniform block of h-sized quads from the axis to r_max, z in [z0, z1] (mm).
 hvi::PartSpec plate(const std::string& name, double r_max_mm, double z0_mm, double z1_mm, double h_mm) {
-  hvi::PartSpec p;
-  p.name = name;
-  p.material_name = "aa6061-t6";
-  p.material = hvi::load_material("aa6061-t6");
-  p.eos = hvi::EosKind::mie_gruneisen;
-  p.strength = hvi::StrengthKind::mjc;
-  p.shape = hvi::Shape::block;
-  p.r_min = 0.0;
-  p.r_max = r_max_mm * 1e-3;
-  p.z_min = z0_mm * 1e-3;
-  p.z_max = z1_mm * 1e-3;
-  p.cells_r = static_cast<int>(std::lround(r_max_mm / h_mm));
-  p.cells_z = static_cast<int>(std::lround((z1_mm - z0_mm) / h_mm));
-  return p;
+  return hvi::test::block(name, 0.0, r_max_mm, z0_mm, z1_mm, static_cast<int>(std::lround(r_max_mm / h_mm)),
+                          static_cast<int>(std::lround((z1_mm - z0_mm) / h_mm)), hvi::EosKind::mie_gruneisen,
+                          hvi::StrengthKind::mjc);
 }
 
 }  // namespace

@@ -175,7 +175,9 @@ std::optional<OutcomeEvidence> material_through_opening(const Scene& scene, cons
 // classify.min_hole_diameter (docs/measurements.md gives the reasons for both).
 template <class View>
 std::optional<OutcomeEvidence> perforation(const Scene& scene, const View& v, int wall, double rear, double opening_r) {
-  std::optional<OutcomeEvidence> ev = material_through_opening(scene, v, wall, rear, opening_r);
+  std::optional<OutcomeEvidence> ev;
+  if (2.0 * opening_r + kRoundOff >= scene.classify.min_through_opening)
+    ev = material_through_opening(scene, v, wall, rear, opening_r);
   if (!ev && 2.0 * opening_r + kRoundOff >= scene.classify.min_hole_diameter) {
     ev = OutcomeEvidence{};
     ev->criterion = "hole through the wall's thickness";

@@ -131,6 +131,10 @@ struct ClassifySpec {
   // Physical thresholds of the verdict, the same on every mesh (SPEC §5; their reasons are in
   // docs/measurements.md, fixed before any score was looked at).
   double min_hole_diameter = 0.5e-3;  // m: a through-hole this wide (or wider) is a perforation
+  // m: material of another part beyond the rear face is a perforation only through an opening this
+  // wide (0: through any opening, radius > 0.1 mm). An experiment of issue 12: on meshes finer
+  // than 0.25 mm the monolithic plate's perforations come through one axis column's channel.
+  double min_through_opening = 0;
   double min_spall_mass = 1.0e-6;  // kg (full ring): a detached piece this heavy (or heavier) is spall
   double spall_gap = 0.5e-3;  // m: a piece's centre must be farther than this beyond the rear face
   bool spall_needs_fracture = true;  // spall particles must come from fractured elements, not distortion
@@ -158,5 +162,14 @@ struct Scene {
   ClassifySpec classify;
   OutputSpec output;
 };
+
+// The coarsest fine-zone element edge of the scene's plates: mesh.size, or a plate's own
+// mesh_size where it is larger. The dormant parts' reach (solver/dormant_parts.hpp) covers two
+// such elements, so a plate meshed coarser than the scene is not woken late.
+inline double coarsest_plate_mesh_size(const Scene& scene) {
+  double size = scene.mesh.size;
+  for (const PartSpec& p : scene.parts) size = std::max(size, plate_mesh_spec(scene.mesh, p).size);
+  return size;
+}
 
 }  // namespace hvi

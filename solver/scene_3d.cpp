@@ -32,7 +32,7 @@ Scene3 scene_3d(const Scene& scene) {
   s3.parts = scene.parts;
   s3.solver = scene.solver;
   s3.end_time = time_of_impact_3d(scene) + scene.time.end;
-  s3.mesh_size = scene.mesh.size;
+  s3.mesh_size = coarsest_plate_mesh_size(scene);
   const PartSpec* projectile = projectile_of(scene);
   const bool oblique = projectile && projectile->obliquity != 0.0;
   const Symmetry3 symmetry = oblique ? Symmetry3::half : Symmetry3::quarter;

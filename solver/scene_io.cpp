@@ -380,6 +380,8 @@ Scene scene_from_json(const json& root, const std::string& default_name) {
     scene.classify.settled_fraction = c.number("settled_fraction", scene.classify.settled_fraction, gt_le(0, 0.5));
     scene.classify.min_hole_diameter =
         c.number("min_hole_diameter_mm", scene.classify.min_hole_diameter / mm, gt_le(0, 1000)) * mm;
+    scene.classify.min_through_opening =
+        c.number("min_through_opening_mm", scene.classify.min_through_opening / mm, ge_le(0, 1000)) * mm;
     scene.classify.min_spall_mass =
         c.number("min_spall_mass_mg", scene.classify.min_spall_mass / mg, gt_le(0, 1e6)) * mg;
     scene.classify.spall_gap = c.number("spall_gap_mm", scene.classify.spall_gap / mm, gt_le(0, 1000)) * mm;

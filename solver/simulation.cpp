@@ -94,7 +94,7 @@ void Simulation::begin() {
 void Simulation::wake_dormant_parts() {
   State& s = state_;
   if (!s.dormant.any()) return;
-  for (int p : s.dormant.wake(s.nodes, s.particles, dt_first_, scene_.mesh.size))
+  for (int p : s.dormant.wake(s.nodes, s.particles, dt_first_, coarsest_plate_mesh_size(scene_)))
     // Its elements join this step's update (at rest: unchanged) and so the next step's size.
     result_.notes.push_back(scene_.parts[p].name +
                             printf_string(" dormant until t = %.3f us after impact", (s.t - s.t_impact) * 1e6));

@@ -10,13 +10,14 @@ using namespace hvi;
 
 namespace {
 
-RunResult whipple_run(bool dormant) {
-  const Scene scene =
-      load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/whipple.json",
-                 {"mesh.size_mm=0.5", "projectile.diameter_mm=4", "projectile.velocity_km_s=7", "time.end_us=30",
-                  "time.snapshots_us=[]", "output.pictures=false", "output.hdf5=false",
-                  std::string("solver.dormant_parts=") + (dormant ? "true" : "false")});
-  return run(scene);
+RunResult whipple_run(bool dormant, const std::string& wall_mesh_mm = "") {
+  std::vector<std::string> sets = {
+      "mesh.size_mm=0.5",           "projectile.diameter_mm=4",
+      "projectile.velocity_km_s=7", "time.end_us=30",
+      "time.snapshots_us=[]",       "output.pictures=false",
+      "output.hdf5=false",          std::string("solver.dormant_parts=") + (dormant ? "true" : "false")};
+  if (!wall_mesh_mm.empty()) sets.push_back("rear_wall.mesh_size_mm=" + wall_mesh_mm);
+  return run(load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/whipple.json", sets));
 }
 
 }  // namespace
@@ -33,6 +34,20 @@ TEST(DormantParts, SkippingTheIdleWallChangesNothing) {
   EXPECT_EQ(with.energy_error, without.energy_error);
   EXPECT_EQ(without.skipped_element_cycles_fraction, 0.0);
   // The rear wall is most of the mesh and idle for most of the run: a large share is skipped.
+  EXPECT_GT(with.skipped_element_cycles_fraction, 0.3);
+}
+
+// A wall meshed coarser than the scene (its own mesh_size_mm) is reached over its own elements'
+// size (scene.hpp coarsest_plate_mesh_size), and leaving it out still changes nothing.
+TEST(DormantParts, SkippingAWallOnItsOwnCoarserMeshChangesNothing) {
+  const RunResult with = whipple_run(true, "1"), without = whipple_run(false, "1");
+  ASSERT_EQ(with.status, RunStatus::ok) << with.error;
+  ASSERT_EQ(without.status, RunStatus::ok) << without.error;
+  EXPECT_EQ(with.steps, without.steps);
+  EXPECT_EQ(with.outcome, without.outcome);
+  EXPECT_EQ(with.particles, without.particles);
+  EXPECT_EQ(with.final_energy.total(), without.final_energy.total());
+  EXPECT_EQ(with.energy_error, without.energy_error);
   EXPECT_GT(with.skipped_element_cycles_fraction, 0.3);
 }
 

@@ -37,10 +37,8 @@ struct Judged {
 // far away to matter: the state is what the test makes it.
 class Plate {
  public:
-  explicit Plate(double h_mm)
-      : scene_(load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/monolithic.json",
-                          {"mesh.size_mm=" + std::to_string(h_mm), "projectile.velocity_km_s=0.001",
-                           "projectile.gap_mm=5", "output.pictures=false", "output.hdf5=false"})),
+  explicit Plate(double h_mm, const std::string& extra_set = "")
+      : scene_(load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/monolithic.json", sets(h_mm, extra_set))),
         sim_(std::make_unique<Simulation>(scene_, RunOptions{})) {
     sim_->begin();
     target = part_of("target");
@@ -126,6 +124,12 @@ class Plate {
     return -1;
   }
 
+  static std::vector<std::string> sets(double h_mm, const std::string& extra_set) {
+    std::vector<std::string> v = {"mesh.size_mm=" + std::to_string(h_mm), "projectile.velocity_km_s=0.001",
+                                  "projectile.gap_mm=5", "output.pictures=false", "output.hdf5=false"};
+    if (!extra_set.empty()) v.push_back(extra_set);
+    return v;
+  }
   Scene scene_;
   std::unique_ptr<Simulation> sim_;
 };
@@ -263,6 +267,26 @@ TEST(Perforation, MaterialThroughANarrowChannel) {
   EXPECT_EQ(j.evidence->criterion, "material passed the wall's rear face through a hole");
   EXPECT_EQ(j.evidence->material, "projectile");
   EXPECT_NEAR(j.evidence->hole_diameter_mm, 0.25, 1e-6);
+}
+
+// With classify.min_through_opening_mm = 0.5 the same channel lets nothing count: material beyond
+// the rear face is a perforation only through an opening as wide as a through-hole must be; behind
+// a 0.5 mm opening (two 0.125 mm columns) it is one again.
+TEST(Perforation, ThroughOpeningThresholdLeavesAChannelOut) {
+  Plate plate(0.125, "classify.min_through_opening_mm=0.5");
+  plate.erode(plate.wall_where([&](Centroid c) { return c.r < plate.h; }));
+  const std::vector<int> piece = plate.elements_where(plate.projectile, [](Centroid) { return true; });
+  const Plate::Converted p = plate.convert({piece.front()});
+  plate.particles().r[p.first] = 0.05 * mm;
+  plate.particles().z[p.first] = plate.rear - 0.5 * mm;
+  plate.particles().vz[p.first] = -3000.0;
+  EXPECT_EQ(plate.judge().outcome, Outcome::no_failure);
+  plate.erode(plate.wall_where([&](Centroid c) { return c.r < 2.0 * plate.h; }));
+  const Judged j = plate.judge();
+  EXPECT_EQ(j.outcome, Outcome::perforation);
+  ASSERT_TRUE(j.evidence.has_value());
+  EXPECT_EQ(j.evidence->criterion, "material passed the wall's rear face through a hole");
+  EXPECT_NEAR(j.evidence->hole_diameter_mm, 0.5, 1e-6);
 }
 
 // Projectile material behind a 5 mm hole: perforation, with the material's mass and deepest point.
