@@ -133,7 +133,8 @@ struct ClassifySpec {
   double min_hole_diameter = 0.5e-3;  // m: a through-hole this wide (or wider) is a perforation
   // m: material of another part beyond the rear face is a perforation only through an opening this
   // wide (0: through any opening, radius > 0.1 mm). An experiment of issue 12: on meshes finer
-  // than 0.25 mm the monolithic plate's perforations come through one axis column's channel.
+  // than 0.25 mm the perforations near the limit come through a channel of one or two axis
+  // columns (docs/studies/failure_transition.md "The fine meshes' perforations").
   double min_through_opening = 0;
   double min_spall_mass = 1.0e-6;  // kg (full ring): a detached piece this heavy (or heavier) is spall
   double spall_gap = 0.5e-3;  // m: a piece's centre must be farther than this beyond the rear face
