@@ -20,10 +20,8 @@ RunResult whipple_run(bool dormant, const std::string& wall_mesh_mm = "") {
   return run(load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/whipple.json", sets));
 }
 
-}  // namespace
-
-TEST(DormantParts, SkippingTheIdleWallChangesNothing) {
-  const RunResult with = whipple_run(true), without = whipple_run(false);
+// The same run with and without the saving: equal to the bit, and the saving skipped a large share.
+void expect_same_run(const RunResult& with, const RunResult& without) {
   ASSERT_EQ(with.status, RunStatus::ok) << with.error;
   ASSERT_EQ(without.status, RunStatus::ok) << without.error;
   EXPECT_EQ(with.steps, without.steps);
@@ -33,6 +31,13 @@ TEST(DormantParts, SkippingTheIdleWallChangesNothing) {
   EXPECT_EQ(with.final_energy.kinetic, without.final_energy.kinetic);
   EXPECT_EQ(with.energy_error, without.energy_error);
   EXPECT_EQ(without.skipped_element_cycles_fraction, 0.0);
+}
+
+}  // namespace
+
+TEST(DormantParts, SkippingTheIdleWallChangesNothing) {
+  const RunResult with = whipple_run(true), without = whipple_run(false);
+  expect_same_run(with, without);
   // The rear wall is most of the mesh and idle for most of the run: a large share is skipped.
   EXPECT_GT(with.skipped_element_cycles_fraction, 0.3);
 }
@@ -41,13 +46,7 @@ TEST(DormantParts, SkippingTheIdleWallChangesNothing) {
 // size (scene.hpp coarsest_plate_mesh_size), and leaving it out still changes nothing.
 TEST(DormantParts, SkippingAWallOnItsOwnCoarserMeshChangesNothing) {
   const RunResult with = whipple_run(true, "1"), without = whipple_run(false, "1");
-  ASSERT_EQ(with.status, RunStatus::ok) << with.error;
-  ASSERT_EQ(without.status, RunStatus::ok) << without.error;
-  EXPECT_EQ(with.steps, without.steps);
-  EXPECT_EQ(with.outcome, without.outcome);
-  EXPECT_EQ(with.particles, without.particles);
-  EXPECT_EQ(with.final_energy.total(), without.final_energy.total());
-  EXPECT_EQ(with.energy_error, without.energy_error);
+  expect_same_run(with, without);
   EXPECT_GT(with.skipped_element_cycles_fraction, 0.3);
 }
 
