@@ -20,7 +20,7 @@ RunResult whipple_run(bool dormant, const std::string& wall_mesh_mm = "") {
   return run(load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/whipple.json", sets));
 }
 
-// The same run with and without the saving: equal to the bit, and the saving skipped a large share.
+// The same run with and without the saving: equal to the bit, and the one without skipped nothing.
 void expect_same_run(const RunResult& with, const RunResult& without) {
   ASSERT_EQ(with.status, RunStatus::ok) << with.error;
   ASSERT_EQ(without.status, RunStatus::ok) << without.error;
