@@ -10,6 +10,7 @@
 #include "bisection.hpp"
 #include "hexahedron.hpp"
 #include "mesher.hpp"
+#include "part_mesh_rules.hpp"
 #include "part_model.hpp"
 #include "printf_string.hpp"
 #include "scene_3d.hpp"
@@ -99,20 +100,14 @@ PartMesh block_mesh(const PartSpec& p) {
 
 // The parts' meshes as build_mesh makes them (same fine zone and sphere size rules).
 std::vector<PartMesh> part_meshes(const Scene& scene) {
-  double projectile_diameter = 0;
-  for (const PartSpec& p : scene.parts)
-    if (p.shape == Shape::sphere && projectile_diameter == 0) projectile_diameter = p.diameter;
-  const double sphere_size = scene.mesh.projectile_size > 0 ? scene.mesh.projectile_size : scene.mesh.size;
+  const double sphere_size = sphere_mesh_size(scene.mesh);
   std::vector<PartMesh> meshes;
   for (const PartSpec& p : scene.parts) {
     switch (p.shape) {
       case Shape::sphere: meshes.push_back(sphere_mesh(p.diameter, sphere_size)); break;
-      case Shape::plate: {
-        double fine = scene.mesh.fine_radius;
-        if (fine <= 0) fine = projectile_diameter > 0 ? 1.5 * projectile_diameter : p.radius;
-        meshes.push_back(plate_mesh(p, plate_mesh_spec(scene.mesh, p), fine));
+      case Shape::plate:
+        meshes.push_back(plate_mesh(p, plate_mesh_spec(scene.mesh, p), plate_fine_radius(scene, p)));
         break;
-      }
       case Shape::block: meshes.push_back(block_mesh(p)); break;
     }
   }

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "part_mesh_rules.hpp"
+
 namespace hvi {
 
 namespace {
@@ -293,27 +295,16 @@ void add_block(Mesh& mesh, int part, double r_min, double r_max, double z_min, d
 }
 
 Mesh build_mesh(const Scene& scene) {
-  // The plate's fine zone defaults to 1.5 projectile diameters (MeshSpec::fine_radius = 0): wide
-  // enough for the perforation and its lip, a fraction of the ~8 D plates of SPEC §3.
-  double projectile_diameter = 0;
-  for (const PartSpec& p : scene.parts) {
-    if (p.shape == Shape::sphere) {
-      projectile_diameter = p.diameter;
-      break;
-    }
-  }
-  const double sphere_size = scene.mesh.projectile_size > 0 ? scene.mesh.projectile_size : scene.mesh.size;
+  const double sphere_size = sphere_mesh_size(scene.mesh);
   Mesh mesh;
   for (int k = 0; k < static_cast<int>(scene.parts.size()); ++k) {
     const PartSpec& p = scene.parts[k];
     switch (p.shape) {
       case Shape::sphere: add_sphere(mesh, k, p.diameter, p.center_z, sphere_size); break;
-      case Shape::plate: {
-        double fine = scene.mesh.fine_radius;
-        if (fine <= 0) fine = projectile_diameter > 0 ? 1.5 * projectile_diameter : p.radius;
-        add_plate(mesh, k, p.thickness, p.radius, p.front_z, plate_mesh_spec(scene.mesh, p), fine);
+      case Shape::plate:
+        add_plate(mesh, k, p.thickness, p.radius, p.front_z, plate_mesh_spec(scene.mesh, p),
+                  plate_fine_radius(scene, p));
         break;
-      }
       case Shape::block: add_block(mesh, k, p.r_min, p.r_max, p.z_min, p.z_max, p.cells_r, p.cells_z); break;
     }
   }

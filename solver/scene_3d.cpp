@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "hex_mesher.hpp"
+#include "part_mesh_rules.hpp"
 
 namespace hvi {
 
@@ -38,7 +39,7 @@ Scene3 scene_3d(const Scene& scene) {
   const Symmetry3 symmetry = oblique ? Symmetry3::half : Symmetry3::quarter;
   s3.constraints.push_back({1, 0.0, kFixY});
   if (!oblique) s3.constraints.push_back({0, 0.0, kFixX});
-  const double sphere_size = scene.mesh.projectile_size > 0 ? scene.mesh.projectile_size : scene.mesh.size;
+  const double sphere_size = sphere_mesh_size(scene.mesh);
   for (int k = 0; k < static_cast<int>(scene.parts.size()); ++k) {
     const PartSpec& p = scene.parts[k];
     const int first = s3.mesh.num_nodes();
@@ -56,9 +57,8 @@ Scene3 scene_3d(const Scene& scene) {
         break;
       }
       case Shape::plate: {
-        double fine = scene.mesh.fine_radius;
-        if (fine <= 0) fine = projectile ? 1.5 * projectile->diameter : p.radius;
-        add_plate_3d(s3.mesh, k, p.thickness, p.radius, p.front_z, plate_mesh_spec(scene.mesh, p), fine, symmetry);
+        add_plate_3d(s3.mesh, k, p.thickness, p.radius, p.front_z, plate_mesh_spec(scene.mesh, p),
+                     plate_fine_radius(scene, p), symmetry);
         s3.velocity.push_back({0.0, 0.0, p.velocity_z});
         if (p.fix_outer_edge) {  // SPEC §1: the front-facing outer edge held in the impact direction
           const double tol = 1e-9 * std::max(p.radius, p.thickness);
