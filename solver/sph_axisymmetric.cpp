@@ -176,18 +176,22 @@ std::string calc_sph_accelerations(SphParticleStore& P, const SphParams& params,
       // continuation of r sigma_rr across the axis is odd; for a uniform stress the pair sum then
       // estimates dr/dr short by the ghosts' share sum_g A_g 2 |r_g| dW/dr (A = m / (rho r) the
       // ring's section), and the hoop term no longer balances it (measured: the rings at the axis
-      // of a squeezed cylinder pushed 0.7% off their path; tests/test_sph.cpp).
+      // of a squeezed cylinder pushed 0.7% off their path; tests/test_sph.cpp). Each ghost's share
+      // is given back with its own particle's sigma_rr, which a uniform stress makes the same as
+      // the particle's: weighted by the particle's own stress, a hot particle near the axis fed
+      // its own pressure back (the correction's work heats it, sigma_rr grows with the heat) and
+      // ran away at 14 km/s (docs/solver.md "SPH debris that runs").
       const double area = P.mass[j] / (P.density[j] * P.r[j]);
-      w.axis_acceleration[i] += area * 2.0 * P.r[j] * gr;
+      w.axis_acceleration[i] += area * 2.0 * P.r[j] * gr * (P.s_rr[j] - P.pressure[j]);
     }
   }
-  // Hoop term -sigma_tt / (rho r), and the axis correction -sigma_rr deficit / (rho r) that gives
-  // the missing share back; its work heats the particle below, like the viscosity's, so the
+  // Hoop term -sigma_tt / (rho r), and the axis correction -(sigma_rr deficit) / (rho r) that
+  // gives the missing share back; its work heats the particle below, like the viscosity's, so the
   // energy stays balanced without touching the continuity equation.
   for (int i = 0; i < n; ++i) {
     const double rho_r = P.density[i] * P.r[i];
-    const double s_tt = P.s_tt[i] - P.pressure[i], s_rr = P.s_rr[i] - P.pressure[i];
-    w.axis_acceleration[i] *= -s_rr / rho_r;
+    const double s_tt = P.s_tt[i] - P.pressure[i];
+    w.axis_acceleration[i] *= -1.0 / rho_r;
     w.ar[i] += -s_tt / rho_r + w.axis_acceleration[i];
   }
   w.vr_old.assign(P.vr.begin(), P.vr.end());
@@ -263,14 +267,20 @@ SphStep update_sph_material(SphParticleStore& P, const std::vector<PartModel>& m
     // Continuity, time-centred: rho^{n+1} = rho^n (1 - tr D dt/2) / (1 + tr D dt/2).
     const double rho_old = P.density[i];
     double rho = rho_old * (1.0 - 0.5 * d.trace * dt) / (1.0 + 0.5 * d.trace * dt);
+    bool vapour_held = false;  // at the smallest density (SphParams::min_density_fraction)
     if (model.eos.no_tension) {
       // Fractured material pulled apart opens voids between its fragments instead of thinning:
       // the particle's solid does not expand past the density at which its pressure vanishes
       // (equation_of_state.hpp zero_pressure_compression), so a separating debris cloud keeps
       // the smoothing lengths of solid fragments instead of growing them without bound
       // (docs/solver.md "SPH debris that runs"); one converted already below it is held there.
+      // Nor past min_density_fraction rho0, where a vaporised particle, whose zero-pressure
+      // density lies below that or does not exist, is held with no pressure.
       const double v0 = P.mass[i] / model.density0;
-      const double floor = model.density0 * (1.0 + zero_pressure_compression(model.eos, P.energy[i] / v0));
+      const double zero_pressure = model.density0 * (1.0 + zero_pressure_compression(model.eos, P.energy[i] / v0));
+      const double smallest = params.min_density_fraction * model.density0;
+      const double floor = std::max(zero_pressure, smallest);
+      vapour_held = smallest > zero_pressure && rho < std::min(rho_old, floor);
       rho = std::max(rho, std::min(rho_old, floor));
     }
     const double v_old = P.mass[i] / rho_old, v_new = P.mass[i] / rho, v0 = P.mass[i] / model.density0;
@@ -293,16 +303,24 @@ SphStep update_sph_material(SphParticleStore& P, const std::vector<PartModel>& m
       return out;
     }
     store_deviatoric_state(P, i, st);
-    P.pressure[i] = mp.eos.pressure;
+    PressureUpdate eos = mp.eos;
+    if (vapour_held) {
+      // Held open, the particle pushes on no one: zero pressure, and the energy update's new half
+      // of the p dV work (update_pressure: E = E* - p dV / 2) taken back with it, so the energy
+      // stays that of the forces' work.
+      eos.energy += 0.5 * eos.pressure * dv;
+      eos.pressure = 0.0;
+    }
+    P.pressure[i] = eos.pressure;
     // The totals pair the kinetic energy of v^{n+1/2} with the mean of the internal energies at n
     // and n+1, as the elements' ledger does (state.hpp EnergyTally::internal).
     out.totals.mass += P.mass[i];
     out.totals.momentum_z += P.mass[i] * P.vz[i];
     out.totals.kinetic += 0.5 * P.mass[i] * (P.vr[i] * P.vr[i] + P.vz[i] * P.vz[i]);
-    out.totals.internal += 0.5 * (P.energy[i] + mp.eos.energy);
-    P.energy[i] = mp.eos.energy;
+    out.totals.internal += 0.5 * (P.energy[i] + eos.energy);
+    P.energy[i] = eos.energy;
     P.density[i] = rho;
-    const double k = eos_bulk_stiffness(model.eos, mu, mp.eos.energy / v0, mp.eos.pressure);
+    const double k = eos_bulk_stiffness(model.eos, mu, eos.energy / v0, eos.pressure);
     const double c = sound_speed(model, k, rho);
     if (!(c > 0.0 && std::isfinite(c))) {
       out.error = "SPH particle " + std::to_string(i) + " has no real sound speed";

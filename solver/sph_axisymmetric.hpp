@@ -55,6 +55,17 @@ struct SphParams {
   // limit: the energy guard, 5.5% at 0.18 us); it does not bind on 4-1360 or the 7 km/s Whipple
   // (identical steps) and moves the thicker Piekutowski shots by up to 1.1 pp of residual.
   double max_volume_strain = 0.05;
+  // Smallest density of fractured debris, over rho0. Mie–Grüneisen has no zero-pressure state for
+  // a particle hotter than E_v = rho0 c0^2 / (Gamma0 - a) (18 MJ/kg for the aluminium here): its
+  // Gamma(mu) = (Gamma0 + a mu) / (1 + mu) grows without bound as rho -> 0, so the pressure stays
+  // positive however far the particle expands, and its density, smoothing length and continuity
+  // rate ran away (measured: 2700 -> 1.4 kg/m3 with h = 13 mm at 14 km/s, then a collapsed step).
+  // The floor is that of LS-DYNA's *CONTROL_SPH HMAX, whose default 2 caps h at twice its
+  // reference value: h ~ rho^(-1/2) in the r–z plane, so rho >= rho0 / 4. It is active only where
+  // the zero-pressure density lies below it, above 13 MJ/kg (aluminium: past complete
+  // vaporisation, outside the fit), and a particle held there has no pressure (the voids open as at
+  // the zero-pressure floor; docs/solver.md "SPH debris that runs").
+  double min_density_fraction = 0.25;
   // The axis correction (sph_axisymmetric.cpp, docs/solver.md); off only to measure what it does.
   bool axis_correction = true;
 };

@@ -213,3 +213,25 @@ TEST(SphCoupling, HypervelocityReleaseKeepsTheEnergyLedger) {
   EXPECT_GT(r.particles, 100);
   EXPECT_LT(r.energy_error, 0.02);
 }
+
+// The three Whipple runs at 14 km/s that ended the SPH campaign's last velocity in error (a
+// collapsed step twice, "compressed beyond the equation of state's range" once: a vaporised
+// particle expanding without bound, and the axis correction feeding a hot particle's own pressure
+// back; sph_axisymmetric.hpp SphParams::min_density_fraction). Run whole, each must end ok with
+// the energy ledger within 1% (they reach 1.5e-3 to 2.0e-3). (The momentum error is not asserted:
+// the plates' fixed edges take momentum out once the wave reaches them, 4e-5 to 4e-4 here and
+// 4% in a DES run to 60 us.)
+TEST(SphCoupling, VaporisedDebrisAt14KmsRunsToTheEnd) {
+  for (const char* d : {"3.6031", "3.6281", "3.6531"}) {
+    const Scene scene =
+        load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/whipple.json",
+                   {std::string("projectile.diameter_mm=") + d, "projectile.velocity_km_s=14", "time.snapshots_us=[]",
+                    "output.hdf5=false", "output.pictures=false", "solver.particle_kind=sph"});
+    Simulation sim(scene, {});
+    const RunResult r = sim.run();
+    std::printf("14 km/s, %s mm: %s, %ld steps, %d particles, t %.2f us, energy error %.2e, momentum error %.1e\n", d,
+                r.error.c_str(), r.steps, r.particles, r.time * 1e6, r.energy_error, r.momentum_error);
+    ASSERT_EQ(r.status, RunStatus::ok) << d << " mm: " << r.error;
+    EXPECT_LT(r.energy_error, 0.01) << d;
+  }
+}
