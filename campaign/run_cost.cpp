@@ -33,6 +33,10 @@ constexpr double bytes_per_neighbour = 48;
 // A converted element's particles: the particle store's fields and their contact lists, with the
 // vectors' growth (not measured apart: below the noise of the runs above).
 constexpr double bytes_per_particle = 200;
+// An SPH particle (axisymmetric only) adds its material state, its share of the SPH workspace and
+// its pair list: 4-1283 at 0.125 mm to 8 us (4688 elements, 3466 particles) peaked at 21.3 MB with
+// SPH and 17.9 MB with DES, about 1.0 kB more a particle.
+constexpr double bytes_per_sph_particle = 1200;
 
 // The butterfly sphere has 2 n^2 + 4 n m quads with m proportional to n (mesher.cpp), and its
 // smallest quad shrinks as 1 / n: a sphere of up to this many block cells is meshed for real (a
@@ -244,8 +248,10 @@ RunCost estimate_run_cost(const Scene& scene) {
   const double slowdown = 1.0 + impact_step_slowdown * fastest_part / slowest_sound;
   cost.steps = std::min(std::ceil(cost.span_s / dt * slowdown), static_cast<double>(scene.solver.max_steps));
   cost.element_steps = cost.elements * cost.steps * (solid ? hex_step_weight : 1.0);
-  cost.memory_bytes = base_bytes + cost.elements * (solid ? bytes_per_hex : bytes_per_element) + neighbour_bytes +
-                      cost.particles_bound * bytes_per_particle;
+  cost.memory_bytes =
+      base_bytes + cost.elements * (solid ? bytes_per_hex : bytes_per_element) + neighbour_bytes +
+      cost.particles_bound *
+          (!solid && scene.solver.particle_kind == ParticleKind::sph ? bytes_per_sph_particle : bytes_per_particle);
   return cost;
 }
 

@@ -168,7 +168,7 @@ MeshSpec read_mesh(ObjectReader r) {
   return m;
 }
 
-SolverSpec read_solver(ObjectReader r) {
+SolverSpec read_solver(ObjectReader r, Formulation formulation) {
   SolverSpec s;
   s.cfl_safety = r.number("cfl_safety", s.cfl_safety, gt_le(0, 0.9));  // SPEC §1: f <= 0.9
   s.bulk_viscosity_quadratic = r.number("bulk_viscosity_quadratic", s.bulk_viscosity_quadratic, ge_le(0, 10));
@@ -186,7 +186,11 @@ SolverSpec read_solver(ObjectReader r) {
   if (s.particles_per_element != 1 && s.particles_per_element != 4 && s.particles_per_element != 9)
     throw ConfigError(r.field("particles_per_element"), "must be 1, 4 or 9 (n x n particles per element; got " +
                                                             std::to_string(s.particles_per_element) + ")");
-  s.particle_kind = r.choice("particle_kind", "des", {"des", "sph"}) == "sph" ? ParticleKind::sph : ParticleKind::des;
+  // The default debris (docs/results/default_particle_kind.md): SPH where it exists, the
+  // axisymmetric path; the 3D formulation has DES spheres only.
+  const char* kind_default = formulation == Formulation::axisymmetric ? "sph" : "des";
+  s.particle_kind =
+      r.choice("particle_kind", kind_default, {"des", "sph"}) == "sph" ? ParticleKind::sph : ParticleKind::des;
   const char* molten_default = s.particle_kind == ParticleKind::des ? "released" : "at_criterion";
   s.molten_conversion = r.choice("molten_conversion", molten_default, {"released", "at_criterion"}) == "released"
                             ? MoltenConversion::released
@@ -347,7 +351,7 @@ Scene scene_from_json(const json& root, const std::string& default_name) {
                                              "' is a block (blocks are axisymmetric only)");
 
   scene.mesh = read_mesh(r.section("mesh"));
-  scene.solver = read_solver(r.section("solver"));
+  scene.solver = read_solver(r.section("solver"), scene.formulation);
   if (scene.formulation == Formulation::three_d) {
     // Axisymmetric-only choices are refused rather than ignored by the 3D path.
     if (scene.solver.particle_kind == ParticleKind::sph)

@@ -314,6 +314,20 @@ TEST(ConfigScene, ObliqueProjectileRunsIn3D) {
   EXPECT_NEAR(s.parts.front().obliquity, std::numbers::pi / 4, 1e-15);
 }
 
+// The debris a scene gets when it names none (docs/results/default_particle_kind.md): SPH on the
+// axisymmetric path, DES spheres in 3D (which has no SPH); either may be named on the first.
+TEST(ConfigScene, DefaultDebrisIsSphOnTheAxisymmetricPathAndDesIn3D) {
+  json j = json::parse(std::ifstream(default_scene));
+  j["formulation"] = "auto";
+  if (j.contains("solver")) j["solver"].erase("particle_kind");
+  EXPECT_EQ(hvi::scene_from_json(j, "x").solver.particle_kind, hvi::ParticleKind::sph);
+  j["solver"]["particle_kind"] = "des";
+  EXPECT_EQ(hvi::scene_from_json(j, "x").solver.particle_kind, hvi::ParticleKind::des);
+  j["solver"].erase("particle_kind");
+  j["projectile"]["obliquity_deg"] = 45;
+  EXPECT_EQ(hvi::scene_from_json(j, "x").solver.particle_kind, hvi::ParticleKind::des);
+}
+
 TEST(ConfigScene, StructuralRulesEnforced) {
   expect_scene_refused([](json& s) { s.erase("target"); }, "time.relative_to", "needs both a projectile and a target");
   expect_scene_refused(

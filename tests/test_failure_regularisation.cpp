@@ -226,10 +226,14 @@ TEST(MoltenConversion, MoltenElementsUnderPressureWaitForTheRelease) {
   EXPECT_EQ(listed(true), (std::vector<int>{1, 2}));
 
   const std::string file = std::string(HVI_SOURCE_DIR) + "/configs/scenes/monolithic.json";
-  EXPECT_EQ(load_scene(file, {}).solver.molten_conversion, MoltenConversion::released);
-  EXPECT_EQ(load_scene(file, {"solver.particle_kind=sph"}).solver.molten_conversion, MoltenConversion::at_criterion);
-  EXPECT_EQ(load_scene(file, {"solver.molten_conversion=at_criterion"}).solver.molten_conversion,
-            MoltenConversion::at_criterion);
+  // SPH debris is the axisymmetric default (docs/results/default_particle_kind.md) and converts at
+  // the criterion; DES rings wait for the release.
+  EXPECT_EQ(load_scene(file, {}).solver.particle_kind, ParticleKind::sph);
+  EXPECT_EQ(load_scene(file, {}).solver.molten_conversion, MoltenConversion::at_criterion);
+  EXPECT_EQ(load_scene(file, {"solver.particle_kind=des"}).solver.molten_conversion, MoltenConversion::released);
+  EXPECT_EQ(
+      load_scene(file, {"solver.particle_kind=des", "solver.molten_conversion=at_criterion"}).solver.molten_conversion,
+      MoltenConversion::at_criterion);
   EXPECT_EQ(
       load_scene(file, {"solver.particle_kind=sph", "solver.molten_conversion=released"}).solver.molten_conversion,
       MoltenConversion::released);

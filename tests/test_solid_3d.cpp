@@ -339,8 +339,11 @@ TEST(Solid3D, SphereOnPlateQuarterModelMatchesTheAxisymmetricRun) {
 // 0.968 mm plate) at 0.5 mm, measured at tau3 = 20.4 us. Issue 15's targets: the residual
 // velocity within 1 percentage point, the hole diameter within 5%.
 TEST(Solid3D, HypervelocityImpactQuarterModelMatchesTheAxisymmetricRun) {
+  // DES debris on both paths (the 3D formulation has DES spheres only; the axisymmetric default
+  // is SPH).
   Scene scene = load_scene(std::string(HVI_SOURCE_DIR) + "/configs/scenes/piekutowski/4-1283.json",
-                           {"projectile.gap_mm=0.05", "mesh.size_mm=0.5", "time.snapshots_us=[]", "output.hdf5=false"});
+                           {"projectile.gap_mm=0.05", "mesh.size_mm=0.5", "time.snapshots_us=[]", "output.hdf5=false",
+                            "solver.particle_kind=des"});
   const RunResult r2 = run(scene);
   ASSERT_EQ(r2.status, RunStatus::ok) << r2.error;
   Simulation3 sim3(scene_3d(scene));

@@ -116,19 +116,21 @@ TEST(SphCoupling, MassAndMomentumAsTightAsDes) {
   EXPECT_LE(budget_error(s), std::max(2.0 * budget_error(d), kRoundOff));
 }
 
-// The option absent is "des", bit for bit: the same steps, ledger and final state.
-TEST(SphCoupling, DesIsTheDefaultBitForBit) {
+// SPH is the axisymmetric default (docs/results/default_particle_kind.md): a scene that names no
+// kind runs it to the bit (the same steps, ledger and final state); a 3D scene that names none gets
+// DES spheres (test_config.cpp).
+TEST(SphCoupling, SphIsTheDefaultBitForBit) {
   const Shot absent = run_shot(shot_scene(""));
-  const Shot& des = des_shot();
+  const Shot& sph = sph_shot();
   ASSERT_EQ(absent.result.status, RunStatus::ok) << absent.result.error;
-  EXPECT_EQ(absent.result.steps, des.result.steps);
-  EXPECT_EQ(absent.result.final_dt, des.result.final_dt);
-  EXPECT_EQ(absent.result.final_energy.total(), des.result.final_energy.total());
-  EXPECT_EQ(absent.result.momentum_error, des.result.momentum_error);
-  EXPECT_EQ(absent.final_state.nodes.r, des.final_state.nodes.r);
-  EXPECT_EQ(absent.final_state.nodes.vz, des.final_state.nodes.vz);
-  EXPECT_EQ(absent.final_state.particles.z, des.final_state.particles.z);
-  EXPECT_EQ(absent.final_state.particles.vz, des.final_state.particles.vz);
+  EXPECT_EQ(absent.result.steps, sph.result.steps);
+  EXPECT_EQ(absent.result.final_dt, sph.result.final_dt);
+  EXPECT_EQ(absent.result.final_energy.total(), sph.result.final_energy.total());
+  EXPECT_EQ(absent.result.momentum_error, sph.result.momentum_error);
+  EXPECT_EQ(absent.final_state.nodes.r, sph.final_state.nodes.r);
+  EXPECT_EQ(absent.final_state.nodes.vz, sph.final_state.nodes.vz);
+  EXPECT_EQ(absent.final_state.particles.z, sph.final_state.particles.z);
+  EXPECT_EQ(absent.final_state.particles.vz, sph.final_state.particles.vz);
 }
 
 namespace {

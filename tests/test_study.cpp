@@ -415,6 +415,9 @@ TEST(StudyCommand, FailureTransitionWritesItsFilesAndReusesStoredRuns) {
       dir.write("t.json", json{{"study", "failure_transition"},
                                {"name", "t"},
                                {"campaign", std::string(HVI_SOURCE_DIR) + "/configs/campaigns/whipple.json"},
+                               // DES rings: the grid brackets their step on this mesh (SPH
+                               // debris, the default, fails at every diameter of it).
+                               {"set", {"shield.solver.particle_kind=des"}},
                                {"velocity_km_s", 7},
                                {"diameter_grid_mm", {5.5, 8.5, 0.5}},
                                {"sizes_mm", {1}}}
