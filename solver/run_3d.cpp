@@ -74,6 +74,7 @@ RunResult run_3d(const Scene& scene, const RunOptions& options) {
   result.steps = r.steps;
   result.time = r.time;
   result.min_dt = r.min_dt;
+  result.steps_limited_by = r.steps_limited_by;
   result.particles = r.particles;
   result.converted_elements = r.converted.elements;
   result.converted_by_distortion = r.converted.by_distortion;

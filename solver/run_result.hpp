@@ -1,5 +1,6 @@
 #pragma once
 // What one run returns (SPEC §8 `hvi run --json`), and its time history.
+#include <array>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -99,6 +100,9 @@ struct RunResult {
   double time = 0;  // simulated time reached, s (from the start of the run)
   double final_dt = 0;
   double min_dt = 0;
+  // Steps whose size each constraint set, in StepLimiter's order (time_step_control.hpp: element,
+  // solid contact, particle contact, SPH particles): what the run's steps went to.
+  std::array<long, 4> steps_limited_by{};
   int elements = 0;
   int nodes = 0;
   int particles = 0;

@@ -70,6 +70,10 @@ json to_json(const RunResult& result) {
   j["time_us"] = finite_or_null(result.time * 1e6);
   j["final_dt_ns"] = finite_or_null(result.final_dt * 1e9);
   j["min_dt_ns"] = finite_or_null(result.min_dt * 1e9);
+  j["steps_limited_by"] = {{"element", result.steps_limited_by[0]},
+                           {"solid_contact", result.steps_limited_by[1]},
+                           {"particle_contact", result.steps_limited_by[2]},
+                           {"sph_particles", result.steps_limited_by[3]}};
   j["momentum_error"] = finite_or_null(result.momentum_error);
   j["hourglass_fraction"] = finite_or_null(result.hourglass_fraction);
   j["us_per_element_cycle"] = finite_or_null(result.us_per_element_cycle);

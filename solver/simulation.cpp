@@ -142,6 +142,7 @@ bool Simulation::step() {
   if (sph_) constraints.sph_particles = sph_->time_step_limit();
   const StepChoice next = next_time_step(constraints, dt_first_, time_step_);
   if (!next.ok()) return stop(next.error);
+  ++result_.steps_limited_by[static_cast<int>(next.limited_by)];
   dt_ = next.dt;
   min_dt_ = std::min(min_dt_, dt_);
   // A run whose ledger stops balancing is stopped, never reported.

@@ -235,5 +235,10 @@ TEST(SphCoupling, VaporisedDebrisAt14KmsRunsToTheEnd) {
                 r.error.c_str(), r.steps, r.particles, r.time * 1e6, r.energy_error, r.momentum_error);
     ASSERT_EQ(r.status, RunStatus::ok) << d << " mm: " << r.error;
     EXPECT_LT(r.energy_error, 0.01) << d;
+    // Every step's size was set by one constraint, and the run says which (RunResult).
+    const auto& by = r.steps_limited_by;
+    std::printf("  steps limited by the elements %ld, solid contact %ld, particle contact %ld, SPH %ld\n", by[0], by[1],
+                by[2], by[3]);
+    EXPECT_EQ(by[0] + by[1] + by[2] + by[3], r.steps) << d;
   }
 }
