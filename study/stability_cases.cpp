@@ -140,7 +140,8 @@ std::vector<StabilityCase> make_cases() {
                              "time.snapshots_us=[]", "output.pictures=false"},
                             E::ok, "", kEnergyBound, kBoundNote));
   cases.push_back(make_case("energy_monitor",
-                            "the 20 km/s case with solver.energy_error_limit = 0.02% (below its measured 0.056%): "
+                            "the 20 km/s case with solver.energy_error_limit = 0.02% (below the 0.076% it ends at with "
+                            "SPH debris, 0.056% with DES): "
                             "the monitor must stop it",
                             kPiekutowski, {}, with({"projectile.velocity_km_s=20", "solver.energy_error_limit=0.0002"}),
                             E::error, "energy error", kEnergyBound,
