@@ -71,10 +71,15 @@ void count(ConversionCounts& counts, const FailedElements::Entry& entry) {
 }
 
 // An SPH particle continues its element's material point (issue 13): the density m / V of the
-// one-point element (uniform, so every sub-cell has it), its stress, plastic strain, temperature
-// and sound speed, and its share of the internal energy. Positions, velocities and masses stay in
-// the ParticleStore (the caller pushes them); the SPH store holds copies its loops refresh.
-void push_sph_state(SphParticleStore& sph, const ElementStore& elems, int e, double volume_fraction) {
+// one-point element (uniform, so every sub-cell has it), its stress, plastic strain, damage,
+// temperature and sound speed, and its share of the internal energy. A failure criterion makes it
+// fractured; a safeguard (or nothing: a folded element did not fail) leaves it intact, with its
+// part's own models (sph_materials.hpp). A caller's request (convert_elements: tests that start
+// from debris) makes debris, fractured. Positions, velocities and masses stay in the
+// ParticleStore (the caller pushes them); the SPH store holds copies its loops refresh.
+void push_sph_state(SphParticleStore& sph, const ElementStore& elems, const FailedElements::Entry& entry,
+                    double volume_fraction) {
+  const int e = entry.element;
   sph.r.push_back(0.0);
   sph.z.push_back(0.0);
   sph.vr.push_back(0.0);
@@ -90,9 +95,12 @@ void push_sph_state(SphParticleStore& sph, const ElementStore& elems, int e, dou
   sph.s_rz.push_back(elems.s_rz[e]);
   sph.plastic_strain.push_back(elems.plastic_strain[e]);
   sph.temperature.push_back(elems.temperature[e]);
+  sph.damage.push_back(entry.damage);
   sph.energy.push_back(elems.energy[e] * volume_fraction);
   sph.sound_speed.push_back(elems.sound_speed[e]);
   sph.part.push_back(elems.part[e]);
+  const bool fractured = entry.cause == ConversionCause::failure_criterion || entry.cause == ConversionCause::requested;
+  sph.fractured.push_back(fractured ? 1 : 0);
 }
 
 }  // namespace
@@ -160,7 +168,7 @@ void convert_failed_elements(State& s, const ConversionParams& params, FailedEle
       P.part.push_back(elems.part[e]);
       P.mode.push_back(entry.mode);
       P.element.push_back(e);
-      if (params.sph) push_sph_state(s.sph, elems, e, c.volume_fraction);
+      if (params.sph) push_sph_state(s.sph, elems, entry, c.volume_fraction);
       element_area += c.area;
     }
 

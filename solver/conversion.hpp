@@ -23,7 +23,9 @@ enum class ConversionCause : std::uint8_t {
 // The elements that failed during an element update, converted after it.
 class FailedElements {
  public:
-  void add(int element, FailureMode mode, ConversionCause cause) { entries_.push_back({element, mode, cause}); }
+  void add(int element, FailureMode mode, ConversionCause cause, double damage = 0.0) {
+    entries_.push_back({element, mode, cause, damage});
+  }
   bool empty() const { return entries_.empty(); }
   void clear() { entries_.clear(); }
 
@@ -31,8 +33,13 @@ class FailedElements {
     int element;
     FailureMode mode;
     ConversionCause cause;
+    // The element's damage as the failure check read it (regularised over the material length;
+    // failure_check.hpp), which an SPH particle made of it continues; 0 where no check ran.
+    double damage;
   };
   const std::vector<Entry>& entries() const { return entries_; }
+  // The failure check's value for an entry a safeguard listed before it ran.
+  void set_damage(std::size_t entry, double damage) { entries_[entry].damage = damage; }
 
  private:
   std::vector<Entry> entries_;

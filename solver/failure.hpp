@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 
+#include "part_model.hpp"
 #include "stores.hpp"
 
 namespace hvi {
@@ -56,6 +57,27 @@ inline std::optional<FailureMode> failure_criterion(double damage, double temper
   if (damage >= 1.0) return FailureMode::cockcroft_latham;
   if (temperature >= critical_temperature) return FailureMode::temperature;
   return std::nullopt;
+}
+
+// Whether a material point fails now, and how (SPEC §1): its regularised damage, its density
+// ratio eta = V0 / V, temperature and pressure; the same for every formulation.
+inline std::optional<FailureMode> material_point_failure(const PartModel& model, double damage, double eta,
+                                                         double temperature, double pressure,
+                                                         bool molten_once_released) {
+  // The melt line only rises with compression (Tc(eta) >= Tc for eta >= 1): a compressed or
+  // unstrained point below Tc and short of full damage cannot fail, and the exp/pow of
+  // critical_temperature_at is left out of this per-point, per-step loop.
+  if (damage < 1.0 && eta >= 1.0 && temperature < model.critical_temperature) return std::nullopt;
+  const bool gruneisen = model.eos.kind == EosKind::mie_gruneisen;
+  const double tc =
+      critical_temperature_at(model.critical_temperature, eta, gruneisen ? model.eos.gamma0 : 0.0, model.eos.a);
+  const auto mode = failure_criterion(damage, temperature, tc);
+  // With solver.molten_conversion "released", a molten element still under pressure keeps that
+  // pressure's work for its neighbours: a DES particle made of it now would fly off with the
+  // velocity it has at the shock front and none of the release that spreads a debris cloud
+  // (docs/solver.md "Molten elements convert once released").
+  if (mode && *mode == FailureMode::temperature && molten_once_released && pressure > 0.0) return std::nullopt;
+  return mode;
 }
 
 }  // namespace hvi

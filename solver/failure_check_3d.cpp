@@ -39,8 +39,8 @@ void FailureCheck3::run(State3& s, FailedElements& failed) {
     if (!elems.alive[e] || listed_[e]) continue;
     if (s.dormant.any() && s.dormant.asleep(elems.part[e])) continue;
     const double damage = average_.averages(e) ? average_.mean(elems.damage, e) : elems.damage[e];
-    const auto mode = element_failure(models_[elems.part[e]], damage, elems.volume0[e] / elems.volume[e],
-                                      elems.temperature[e], elems.pressure[e], molten_once_released_);
+    const auto mode = material_point_failure(models_[elems.part[e]], damage, elems.volume0[e] / elems.volume[e],
+                                             elems.temperature[e], elems.pressure[e], molten_once_released_);
     if (mode) failed.add(e, *mode, ConversionCause::failure_criterion);
   }
 }

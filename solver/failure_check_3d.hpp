@@ -1,6 +1,6 @@
 #pragma once
 // The failure check of failure_check.hpp for the 3D formulation (issue 15): every live hexahedron's
-// criteria (element_failure, shared) with its damage averaged over a cube of side l, the part's
+// criteria (material_point_failure, shared) with its damage averaged over a cube of side l, the part's
 // material length, in the reference configuration (NonlocalAverage in 3D).
 #include <cstdint>
 #include <vector>

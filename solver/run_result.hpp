@@ -112,6 +112,9 @@ struct RunResult {
   // than a quarter of the volume in one step; an own step below solver.erosion_dt_ratio of the
   // first; no real sound speed (EOS tangent negative).
   int converted_folded = 0, converted_crushed = 0, converted_small_step = 0, converted_no_sound_speed = 0;
+  // SPH only: particles a safeguard made intact (strength kept, sph_materials.hpp) that a failure
+  // criterion fractured later.
+  int sph_fractured_later = 0;
   EnergyLedger initial_energy, final_energy;
   double energy_error = 0;  // |E_total - E_total(0)| / E_total(0)
   double momentum_error = 0;  // |P_z - P_z(0)| / |P_z(0)| (external reactions excluded: see solver)

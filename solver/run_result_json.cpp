@@ -67,6 +67,7 @@ json to_json(const RunResult& result) {
                                  {"crushed", result.converted_crushed},
                                  {"small_step", result.converted_small_step},
                                  {"no_sound_speed", result.converted_no_sound_speed}};
+  j["sph_fractured_later"] = result.sph_fractured_later;
   j["time_us"] = finite_or_null(result.time * 1e6);
   j["final_dt_ns"] = finite_or_null(result.final_dt * 1e9);
   j["min_dt_ns"] = finite_or_null(result.min_dt * 1e9);

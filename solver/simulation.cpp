@@ -196,6 +196,7 @@ RunResult Simulation::finish() {
   result_.converted_crushed = s.converted.crushed;
   result_.converted_small_step = s.converted.small_step;
   result_.converted_no_sound_speed = s.converted.no_sound_speed;
+  result_.sph_fractured_later = s.converted.sph_fractured_later;
   result_.time = s.t;
   result_.final_dt = dt_;
   result_.min_dt = min_dt_;

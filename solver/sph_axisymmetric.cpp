@@ -70,23 +70,85 @@ void artificial_stress(double eps, double s_rr, double s_zz, double s_rz, double
   R_rz = c * s * (r1 - r2);
 }
 
+// Smallest det B at which an intact particle's rates are corrected: a particle at a straight free
+// surface has det B about 1/2, at a corner about 1/4; below a tenth it has too few neighbours for B
+// to be trusted.
+constexpr double kSphMinCorrectionDeterminant = 0.1;
+
 // Symmetrised kernel gradient, grad_a W_ab = (1/2)(W'(d, h_a) + W'(d, h_b)) x_ab / d.
 double symmetric_slope_over_distance(double d, double ha, double hb) {
   return 0.5 * (sph_kernel_slope_rz(d, ha) + sph_kernel_slope_rz(d, hb)) / d;
 }
 
+// The gradient correction of intact particles (Randles & Libersky, CMAME 139, 375, 1996; Bonet &
+// Lok, CMAME 180, 97, 1999). The plain sum for the velocity gradient gives L B, with
+//   B_a = -(1/eta_a) sum_b m_b (x_a - x_b) (x) grad_a W_ab,
+// the identity inside a uniform lattice but short of it within a kernel's reach of a free surface,
+// where the sum misses part of the in-plane contraction that a hoop stretch brings. Measured on a
+// plastically expanding ring (tests/test_sph.cpp IntactRing...): the whole section went into a
+// spurious in-plane tension (p = -200 MPa in the section's middle, against the -sigma_0/3 = -98 MPa
+// of uniaxial hoop tension) and fractured at a third of the Cockcroft–Latham strain, from the
+// surface inward. Corrected, an intact particle's rates are L B^-1, and its stress acts in the
+// pair force through B^-T grad W, the gradient its rates use, so that force and rate stay
+// conjugate (the work of the forces is the stress power; the pair forces still cancel). Fractured
+// debris carries no tension, so the deficit only holds its density at the zero-pressure floor; it
+// keeps the plain gradient (B^-1 = I). Skipped too where det B falls below a tenth: at a straight
+// free surface det B is about 1/2, at a corner about 1/4, below that too few neighbours to trust.
+void correction_matrices(const SphParticleStore& P, SphWorkspace& w, int n) {
+  for (auto* v : {&w.binv_rr, &w.binv_rz, &w.binv_zr, &w.binv_zz}) v->assign(n, 0.0);
+  const int npairs = w.pairs.size();
+  for (int k = 0; k < npairs; ++k) {
+    const int a = w.pairs.i[k], b = w.pairs.j[k];
+    if (a >= n) continue;
+    const int i = w.particle[a], j = w.particle[b];
+    const double dr = w.r[a] - w.r[b], dz = w.z[a] - w.z[b];
+    const double g = symmetric_slope_over_distance(std::sqrt(dr * dr + dz * dz), P.h[i], P.h[j]);
+    const double gr = g * dr, gz = g * dz;
+    if (!P.fractured[i]) {
+      const double ca = -P.mass[j] / (P.density[i] * std::abs(w.r[a]));
+      w.binv_rr[i] += ca * dr * gr;
+      w.binv_rz[i] += ca * dr * gz;
+      w.binv_zr[i] += ca * dz * gr;
+      w.binv_zz[i] += ca * dz * gz;
+    }
+    if (b < n && !P.fractured[j]) {  // for b both signs reversed, as in L
+      const double cb = -P.mass[i] / (P.density[j] * std::abs(w.r[b]));
+      w.binv_rr[j] += cb * dr * gr;
+      w.binv_rz[j] += cb * dr * gz;
+      w.binv_zr[j] += cb * dz * gr;
+      w.binv_zz[j] += cb * dz * gz;
+    }
+  }
+  for (int i = 0; i < n; ++i) {  // B -> B^-1 (the identity where not corrected)
+    const double brr = w.binv_rr[i], brz = w.binv_rz[i], bzr = w.binv_zr[i], bzz = w.binv_zz[i];
+    const double det = brr * bzz - brz * bzr;
+    if (P.fractured[i] || !(det > kSphMinCorrectionDeterminant)) {
+      w.binv_rr[i] = w.binv_zz[i] = 1.0;
+      w.binv_rz[i] = w.binv_zr[i] = 0.0;
+      continue;
+    }
+    w.binv_rr[i] = bzz / det;
+    w.binv_rz[i] = -brz / det;
+    w.binv_zr[i] = -bzr / det;
+    w.binv_zz[i] = brr / det;
+  }
+}
+
 }  // namespace
 
-double initialise_sph(SphParticleStore& P, const std::vector<PartModel>& models, const SphParams& params,
-                      SphWorkspace& work, int first) {
+double initialise_sph(SphParticleStore& P, const SphMaterials& materials, const SphParams& params, SphWorkspace& work,
+                      int first) {
   const int n = P.size();
   double dt = std::numeric_limits<double>::max();
   for (int i = first; i < n; ++i) {
-    const PartModel& m = models[P.part[i]];
+    const PartModel& m = materials.of(P, i);
     if (!(P.section_radius[i] > 0.0)) P.section_radius[i] = std::numeric_limits<double>::infinity();  // intact
     P.h[i] = smoothing_length(params, P, i, P.density[i], P.r[i]);
     const double mu = P.density[i] / m.density0 - 1.0, v0 = P.mass[i] / m.density0;
+    // The EOS pressure with the EOS's own cut-offs (update_pressure): none in tension for
+    // fractured material, the spall strength for intact.
     P.pressure[i] = eos_pressure(m.eos, mu, P.energy[i] / v0);
+    if (m.eos.tension_limit > 0.0 && P.pressure[i] < -m.eos.tension_limit) P.pressure[i] = -m.eos.tension_limit;
     if (m.eos.no_tension && P.pressure[i] < 0.0) P.pressure[i] = 0.0;
     const double k = eos_bulk_stiffness(m.eos, mu, P.energy[i] / v0, P.pressure[i]);
     P.sound_speed[i] = sound_speed(m, k, P.density[i]);
@@ -107,7 +169,12 @@ std::string calc_sph_accelerations(SphParticleStore& P, const SphParams& params,
   find_sph_pairs(np, w.r.data(), w.z.data(), w.h.data(), w.cells, w.pairs);
   const int npairs = w.pairs.size();
 
-  for (auto* v : {&w.stress_rr, &w.stress_zz, &w.stress_rz, &w.art_rr, &w.art_zz, &w.art_rz}) v->resize(np);
+  const bool any_intact = std::find(P.fractured.begin(), P.fractured.end(), 0) != P.fractured.end();
+  if (any_intact) correction_matrices(P, w, n);
+  else
+    for (auto* v : {&w.binv_rr, &w.binv_rz, &w.binv_zr, &w.binv_zz}) v->clear();
+  for (auto* v : {&w.stress_rr, &w.stress_zz, &w.stress_rz, &w.stress_zr, &w.art_rr, &w.art_zz, &w.art_rz})
+    v->resize(np);
   for (int p = 0; p < np; ++p) {
     const int i = w.particle[p];
     const double sign = p < n ? 1.0 : -1.0;  // s_rz and R_rz are odd in r
@@ -116,7 +183,16 @@ std::string calc_sph_accelerations(SphParticleStore& P, const SphParams& params,
     const double inv = 1.0 / (rho * rho * r);
     w.stress_rr[p] = s_rr * inv;
     w.stress_zz[p] = s_zz * inv;
-    w.stress_rz[p] = s_rz * inv;
+    w.stress_rz[p] = w.stress_zr[p] = s_rz * inv;
+    if (any_intact && !P.fractured[i]) {
+      // sigma / (rho^2 r) B^-T (correction_matrices); a ghost's B^-1 is its particle's mirrored.
+      const double irr = w.binv_rr[i], irz = sign * w.binv_rz[i], izr = sign * w.binv_zr[i], izz = w.binv_zz[i];
+      const double mrr = s_rr * inv, mrz = s_rz * inv, mzz = s_zz * inv;
+      w.stress_rr[p] = mrr * irr + mrz * irz;
+      w.stress_rz[p] = mrr * izr + mrz * izz;
+      w.stress_zr[p] = mrz * irr + mzz * irz;
+      w.stress_zz[p] = mrz * izr + mzz * izz;
+    }
     double R_rr = 0, R_zz = 0, R_rz = 0;
     if (params.artificial_stress > 0.0)
       artificial_stress(params.artificial_stress, s_rr, s_zz, s_rz, rho, R_rr, R_zz, R_rz);
@@ -141,7 +217,7 @@ std::string calc_sph_accelerations(SphParticleStore& P, const SphParams& params,
     const double gr = g * dr, gz = g * dz;  // grad_a W_ab
     // Stress: [sigma_a/(rho_a^2 r_a) + sigma_b/(rho_b^2 r_b)] . grad W
     const double f_r = (w.stress_rr[a] + w.stress_rr[b]) * gr + (w.stress_rz[a] + w.stress_rz[b]) * gz;
-    const double f_z = (w.stress_rz[a] + w.stress_rz[b]) * gr + (w.stress_zz[a] + w.stress_zz[b]) * gz;
+    const double f_z = (w.stress_zr[a] + w.stress_zr[b]) * gr + (w.stress_zz[a] + w.stress_zz[b]) * gz;
     // Artificial stress, weighted by (W(d)/W(dp))^n with dp the mean spacing h / smoothing_factor.
     double x_r = 0, x_z = 0;
     if (params.artificial_stress > 0.0) {
@@ -199,7 +275,7 @@ std::string calc_sph_accelerations(SphParticleStore& P, const SphParams& params,
   return {};
 }
 
-SphStep update_sph_material(SphParticleStore& P, const std::vector<PartModel>& models, const SphParams& params,
+SphStep update_sph_material(SphParticleStore& P, const SphMaterials& materials, const SphParams& params,
                             SphWorkspace& w, double dt) {
   const int n = P.size(), np = static_cast<int>(w.particle.size()), npairs = w.pairs.size();
   const double alpha = params.viscosity_linear, beta = params.viscosity_quadratic;
@@ -251,11 +327,23 @@ SphStep update_sph_material(SphParticleStore& P, const std::vector<PartModel>& m
       w.l_zz[j] += cb * uz * gz;
     }
   }
+  // An intact particle's in-plane rates with the correction of its forces (correction_matrices):
+  // L <- L B^-1, exact for a linear velocity field. The hoop rate v_r / r is exact already.
+  if (!w.binv_rr.empty())
+    for (int i = 0; i < n; ++i) {
+      if (P.fractured[i]) continue;
+      const double irr = w.binv_rr[i], irz = w.binv_rz[i], izr = w.binv_zr[i], izz = w.binv_zz[i];
+      const double lrr = w.l_rr[i], lrz = w.l_rz[i], lzr = w.l_zr[i], lzz = w.l_zz[i];
+      w.l_rr[i] = lrr * irr + lrz * izr;
+      w.l_rz[i] = lrr * irz + lrz * izz;
+      w.l_zr[i] = lzr * irr + lzz * izr;
+      w.l_zz[i] = lzr * irz + lzz * izz;
+    }
 
   // --- The material update of every particle to n+1, and its stable step. ------------------------
   double dt_next = std::numeric_limits<double>::max();
   for (int i = 0; i < n; ++i) {
-    const PartModel& model = models[P.part[i]];
+    const PartModel& model = materials.of(P, i);
     const double r_half = P.r[i] + 0.5 * dt * P.vr[i];
     RateOfDeformation d;
     d.d_tt = P.vr[i] / r_half;
@@ -320,8 +408,33 @@ SphStep update_sph_material(SphParticleStore& P, const std::vector<PartModel>& m
     out.totals.internal += 0.5 * (P.energy[i] + eos.energy);
     P.energy[i] = eos.energy;
     P.density[i] = rho;
-    const double k = eos_bulk_stiffness(model.eos, mu, eos.energy / v0, eos.pressure);
-    const double c = sound_speed(model, k, rho);
+    if (!P.fractured[i]) {
+      // An intact particle (sph_materials.hpp) fails as its element would have: Cockcroft–Latham
+      // damage from this step's plastic strain under the largest principal stress, or the
+      // critical temperature at its compression (failure.hpp). Its damage is its own from here
+      // on: a particle has no neighbourhood of elements to average over, and the regularised
+      // value it started from is the element's (SphParticleStore::damage).
+      const double dp = mp.plastic_strain_increment;
+      if (dp > 0.0 && model.cockcroft_latham_wc > 0.0) {
+        const double s1 = largest_principal_stress(P.s_rr[i] - eos.pressure, P.s_zz[i] - eos.pressure,
+                                                   P.s_tt[i] - eos.pressure, P.s_rz[i]);
+        P.damage[i] += cockcroft_latham_increment(s1, dp, model.cockcroft_latham_wc);
+      }
+      if (const auto mode =
+              material_point_failure(model, P.damage[i], mu + 1.0, P.temperature[i], eos.pressure, false)) {
+        // Fractured now, as a conversion would make it (sph_coupling.cpp add_sph_particles): the
+        // deviator is released (the internal energy, a scalar, is kept whole), a tension is
+        // gone, and the section counts from the radius it has now.
+        P.fractured[i] = 1;
+        P.s_rr[i] = P.s_zz[i] = P.s_tt[i] = P.s_rz[i] = 0.0;
+        P.pressure[i] = std::max(P.pressure[i], 0.0);
+        P.section_radius[i] = std::abs(P.r[i] + dt * P.vr[i]);
+        out.fractures.push_back({i, *mode});
+      }
+    }
+    const PartModel& now = materials.of(P, i);  // the fractured one if it just fractured
+    const double k = eos_bulk_stiffness(now.eos, mu, eos.energy / v0, P.pressure[i]);
+    const double c = sound_speed(now, k, rho);
     if (!(c > 0.0 && std::isfinite(c))) {
       out.error = "SPH particle " + std::to_string(i) + " has no real sound speed";
       return out;
@@ -337,7 +450,7 @@ SphStep update_sph_material(SphParticleStore& P, const std::vector<PartModel>& m
   return out;
 }
 
-SphStep advance_sph(SphParticleStore& P, const std::vector<PartModel>& models, const SphParams& params, SphWorkspace& w,
+SphStep advance_sph(SphParticleStore& P, const SphMaterials& materials, const SphParams& params, SphWorkspace& w,
                     double dt) {
   SphStep out;
   out.error = calc_sph_accelerations(P, params, w);
@@ -347,7 +460,7 @@ SphStep advance_sph(SphParticleStore& P, const std::vector<PartModel>& models, c
     P.vr[i] += dt * w.ar[i];
     P.vz[i] += dt * w.az[i];
   }
-  out = update_sph_material(P, models, params, w, dt);
+  out = update_sph_material(P, materials, params, w, dt);
   if (!out.error.empty()) return out;
   for (int i = 0; i < n; ++i) {  // x^{n+1} = x^n + dt v^{n+1/2}
     P.r[i] += dt * P.vr[i];

@@ -27,7 +27,8 @@
 #include <string>
 #include <vector>
 
-#include "part_model.hpp"
+#include "failure.hpp"
+#include "sph_materials.hpp"
 #include "sph_neighbours.hpp"
 #include "sph_particles.hpp"
 
@@ -84,12 +85,16 @@ struct SphWorkspace {
   std::vector<double> r, z, h, vr, vz;
   SphCellList cells;
   SphPairs pairs;
-  std::vector<double> stress_rr, stress_zz, stress_rz;  // sigma / (rho^2 r), per point
+  // sigma / (rho^2 r), per point; times B^-T for an intact particle, so rz and zr may differ
+  std::vector<double> stress_rr, stress_zz, stress_rz, stress_zr;
   std::vector<double> art_rr, art_zz, art_rz;  // R / r, per point
   std::vector<double> pair_extra_r, pair_extra_z;  // (Pi + R) . grad W per pair: their work heats
   std::vector<double> ar, az, vr_old, vz_old, heating, max_mu;  // per particle
   std::vector<double> axis_acceleration;  // the axis correction's radial acceleration, per particle
   std::vector<double> l_rr, l_rz, l_zr, l_zz;  // velocity gradient dv_a/dx_b, per particle
+  // B^-1, the gradient correction of each particle (sph_axisymmetric.cpp correction_matrices):
+  // the identity for fractured debris; empty while every particle is fractured
+  std::vector<double> binv_rr, binv_rz, binv_zr, binv_zz;
 };
 
 // Conserved figures per radian (x 2 pi for the whole body) over the step: momentum and kinetic
@@ -101,13 +106,19 @@ struct SphTotals {
 struct SphStep {
   double dt_next = 0;  // the stable step for the state after this one
   SphTotals totals;
+  // Intact particles that a failure criterion fractured in this step, and how.
+  struct Fracture {
+    int particle;
+    FailureMode mode;
+  };
+  std::vector<Fracture> fractures;
   std::string error;  // non-empty: the state is no longer valid (non-finite, off the axis, ...)
 };
 
 // Smoothing lengths, pressure and sound speed from the particles' density and energy, for the
 // particles from `first` on (those just made); their stable step. The density, energy, mass and
 // stress must be set.
-double initialise_sph(SphParticleStore& particles, const std::vector<PartModel>& models, const SphParams& params,
+double initialise_sph(SphParticleStore& particles, const SphMaterials& materials, const SphParams& params,
                       SphWorkspace& work, int first = 0);
 
 // The two halves of a step, so a caller that moves the particles itself (the coupled cycle,
@@ -118,13 +129,14 @@ std::string calc_sph_accelerations(SphParticleStore& particles, const SphParams&
 // 2. with the velocities now v^{n+1/2} (whatever forces made them) and the positions still x^n:
 //    the heating by the viscous and artificial-stress forces, the rates on the half-step geometry
 //    x^n + dt/2 v^{n+1/2}, the material update to n+1 and the next stable step (the smoothing
-//    length at x^{n+1}). The positions are left for the caller to move.
-SphStep update_sph_material(SphParticleStore& particles, const std::vector<PartModel>& models, const SphParams& params,
+//    length at x^{n+1}), and the failure criteria of the intact particles (SphStep::fractures). The
+//    positions are left for the caller to move.
+SphStep update_sph_material(SphParticleStore& particles, const SphMaterials& materials, const SphParams& params,
                             SphWorkspace& work, double dt);
 
 // One leapfrog step of length dt for an SPH-only body: 1, v^{n-1/2} -> v^{n+1/2}, 2, then
 // x^{n+1} = x^n + dt v^{n+1/2}.
-SphStep advance_sph(SphParticleStore& particles, const std::vector<PartModel>& models, const SphParams& params,
+SphStep advance_sph(SphParticleStore& particles, const SphMaterials& materials, const SphParams& params,
                     SphWorkspace& work, double dt);
 
 }  // namespace hvi

@@ -4,28 +4,8 @@
 
 namespace hvi {
 
-namespace {
-
-// The material model of SPH debris (issue 13): every particle is an element that failed (by the
-// Cockcroft–Latham or temperature criterion, or a distortion safeguard), so it is fractured
-// material — it keeps its pressure in compression and carries neither tension nor shear (Benz &
-// Asphaug, Icarus 107, 98, 1994: fully damaged material has no deviatoric stress and p >= 0). The
-// EOS is cut at zero tension (EosModel::no_tension), the strength is gone (elastic with G = 0,
-// so the deviator stays at the zero it starts from), and the sound speed is the bulk one.
-std::vector<PartModel> fractured_debris_models(std::vector<PartModel> models) {
-  for (PartModel& m : models) {
-    m.eos.no_tension = true;
-    m.strength.kind = StrengthKind::elastic;
-    m.strength.shear_modulus = 0.0;
-    m.shear_modulus = 0.0;
-  }
-  return models;
-}
-
-}  // namespace
-
 SphCoupling::SphCoupling(const std::vector<PartModel>& models, SphParams params)
-    : models_(fractured_debris_models(models)), params_(params) {}
+    : materials_(models), params_(params) {}
 
 void SphCoupling::copy_kinematics(State& s) const {
   const ParticleStore& P = s.particles;
@@ -67,11 +47,15 @@ std::string SphCoupling::update_sph_particles(State& s, double dt) {
   const ParticleStore& P = s.particles;
   S.vr.assign(P.vr.begin(), P.vr.end());
   S.vz.assign(P.vz.begin(), P.vz.end());
-  const SphStep step = update_sph_material(S, models_, params_, work_, dt);
+  const SphStep step = update_sph_material(S, materials_, params_, work_, dt);
   if (!step.error.empty()) return step.error;
   copy_kinematics(s);  // x^{n+1} (with the ParticleStore's axis mirror)
   s.tally.particle_energy = step.totals.internal;
   ParticleStore& Pw = s.particles;
+  // An intact particle a criterion fractured now is fractured debris for the outcome too (a
+  // spalled fragment must have fractured: classify.spall_needs_fracture).
+  for (const SphStep::Fracture& f : step.fractures) Pw.mode[f.particle] = f.mode;
+  s.converted.sph_fractured_later += static_cast<int>(step.fractures.size());
   std::copy(S.energy.begin(), S.energy.end(), Pw.energy.begin());
   std::copy(S.temperature.begin(), S.temperature.end(), Pw.temperature.begin());
   // The contact radius with the element faces: half the particle's spacing, sqrt(A) / 2 with A
@@ -90,13 +74,15 @@ void SphCoupling::add_sph_particles(State& s) {
   copy_kinematics(s);
   // Fractured: the element's deviatoric stress is released at conversion (its internal energy,
   // a scalar, is kept whole, so the ledger does not change), and a tension it held is gone.
-  // Its section counts from the radius it has now (SphParticleStore::section_radius).
+  // Its section counts from the radius it has now (SphParticleStore::section_radius). An intact
+  // particle keeps its element's stress and an unbounded section (sph_materials.hpp).
   SphParticleStore& S = s.sph;
   for (int i = first; i < S.size(); ++i) {
+    if (!S.fractured[i]) continue;
     S.s_rr[i] = S.s_zz[i] = S.s_tt[i] = S.s_rz[i] = 0.0;
     S.section_radius[i] = S.r[i];
   }
-  const double dt_new = initialise_sph(s.sph, models_, params_, work_, first);
+  const double dt_new = initialise_sph(s.sph, materials_, params_, work_, first);
   dt_limit_ = std::min(dt_limit_, dt_new);
 }
 

@@ -17,9 +17,10 @@
 //   conversion           new SPH particles take their element's state (conversion.cpp), and
 //   add_sph_particles    gives them smoothing lengths, pressure, sound speed and stable step.
 // The elements and the SPH particles meet only through the particle–face contact, which is
-// pairwise, so the coupling conserves momentum exactly. Every SPH particle is fractured material
-// (pressure in compression, no tension, no strength: sph_coupling.cpp fractured_debris_models;
-// docs/solver.md "SPH debris that runs").
+// pairwise, so the coupling conserves momentum exactly. A particle a failure criterion made is
+// fractured material (pressure in compression, no tension, no strength; docs/solver.md "SPH debris
+// that runs"); one a distortion safeguard made keeps its element's models until the criteria
+// fracture it (sph_materials.hpp; docs/solver.md "Intact SPH particles").
 #include <limits>
 #include <string>
 #include <vector>
@@ -59,7 +60,7 @@ class SphCoupling {
  private:
   void copy_kinematics(State& s) const;
 
-  std::vector<PartModel> models_;
+  SphMaterials materials_;
   SphParams params_;
   SphWorkspace work_;
   std::vector<double> fr_, fz_, axis_radius_;

@@ -3,6 +3,7 @@
 // keep the stress, internal energy and material model of the element they came from and interact
 // as a continuum (sph_axisymmetric.hpp). Structure-of-arrays with the ParticleStore's conventions
 // (mass and energy per radian, SI), so a later slice can merge the two stores.
+#include <cstdint>
 #include <vector>
 
 namespace hvi {
@@ -21,16 +22,23 @@ struct SphParticleStore {
   std::vector<double> pressure;
   std::vector<double> s_rr, s_zz, s_tt, s_rz;  // deviatoric stress
   std::vector<double> plastic_strain, temperature;
+  // Cockcroft–Latham omega: the element's, regularised over the material length as its failure
+  // check read it (failure_check.hpp), then the particle's own increments (sph_axisymmetric.cpp).
+  std::vector<double> damage;
   std::vector<double> energy;  // internal energy per radian (J/rad)
   std::vector<double> sound_speed;  // from the EOS tangent, for the viscosity and the time step
   std::vector<int> part;  // origin part: indexes the PartModel list
+  // 1: fractured material (no strength, no tension); 0: intact, with its part's own models until
+  // a failure criterion fractures it (sph_materials.hpp).
+  std::vector<std::uint8_t> fractured;
 
   int size() const { return static_cast<int>(r.size()); }
   void resize(int n) {
     for (auto* v : {&r, &z, &vr, &vz, &mass, &density, &h, &section_radius, &pressure, &s_rr, &s_zz, &s_tt, &s_rz,
-                    &plastic_strain, &temperature, &energy, &sound_speed})
+                    &plastic_strain, &temperature, &damage, &energy, &sound_speed})
       v->assign(n, 0.0);
     part.assign(n, 0);
+    fractured.assign(n, 0);
   }
 };
 

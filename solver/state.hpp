@@ -45,6 +45,8 @@ struct ConversionCounts {
   int elements = 0;
   int by_distortion = 0;  // without a failure criterion: the safeguards below, or on request
   int folded = 0, crushed = 0, small_step = 0, no_sound_speed = 0;
+  // SPH particles a safeguard made intact (sph_materials.hpp) that a failure criterion fractured later.
+  int sph_fractured_later = 0;
 };
 
 struct State {

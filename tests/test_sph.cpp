@@ -44,9 +44,10 @@ void add_block(SphParticleStore& P, const PartModel& model, int part, double r0,
       P.mass.push_back(model.density0 * r * dx * dx);
       P.density.push_back(model.density0);
       P.part.push_back(part);
+      P.fractured.push_back(0);
       P.temperature.push_back(model.strength.t_ref);
       for (auto* v : {&P.h, &P.section_radius, &P.pressure, &P.s_rr, &P.s_zz, &P.s_tt, &P.s_rz, &P.plastic_strain,
-                      &P.energy, &P.sound_speed})
+                      &P.damage, &P.energy, &P.sound_speed})
         v->push_back(0.0);
     }
 }
@@ -63,9 +64,10 @@ SphRun run_sph(SphParticleStore& P, const std::vector<PartModel>& models, const 
                const std::function<void(double, const SphStep&)>& each = {}) {
   SphWorkspace work;
   SphRun run;
-  double dt = initialise_sph(P, models, params, work);
+  const SphMaterials materials(models);
+  double dt = initialise_sph(P, materials, params, work);
   while (run.t < t_end) {
-    const SphStep step = advance_sph(P, models, params, work, dt);
+    const SphStep step = advance_sph(P, materials, params, work, dt);
     if (!step.error.empty()) {
       run.error = step.error;
       return run;
@@ -320,4 +322,76 @@ TEST(SphVerification, AxisKeepsAUniformStateUniform) {
   const AxisRun off = squeeze_cylinder_on_axis(false);
   ASSERT_TRUE(off.error.empty()) << off.error;
   EXPECT_GT(off.drift, 2.0 * on.drift);
+}
+
+// An intact particle fractures as its element would have (sph_materials.hpp). A thin ring
+// (R = 50 mm, 1 mm square section, 10 x 10 particles) thrown outward at 1.5 km/s flows plastically
+// in uniaxial hoop tension, sigma_tt = sigma_eq = sigma_0, with the yield made constant (no
+// hardening, rate or heating terms) so the Cockcroft–Latham integral is closed-form: omega =
+// sigma_0 eps_p / Wc reaches 1 at eps_p = Wc / sigma_0 = 0.950, a hoop strain ln(r / R) of that
+// plus the elastic sigma_0 / E (0.004). The SPH viscosity resists the section's smooth in-plane
+// contraction (the ring thins as it stretches) with about alpha rho c h eps_dot / 2, 28 MPa at
+// the start and 10 MPa at fracture (h and v / r both fall as the ring grows), which the section
+// balances with as much in-plane tension; that adds to sigma_1 and fractures it early by 3–9% of
+// the strain. So every particle must fracture between 9% early and on time (measured: 0.909 to
+// 0.950 against 0.954), and from then on, with no strength and no tension, coast: the radial
+// velocity changes by less than 0.1% over the next 5 us (the hoop stress took 1.2 m/s per us
+// before, 0.4% in 5 us). The energy is kept within 0.1%, as for the elastic ring above (measured:
+// 4e-6). Without the gradient correction (sph_axisymmetric.cpp correction_matrices) the free
+// surfaces dragged the section into tension and its outer rows fractured at 0.35.
+TEST(SphVerification, IntactRingFracturesAtTheCockcroftLathamStrain) {
+  PartModel model = aa6061_model(EosKind::mie_gruneisen, StrengthKind::mjc);
+  model.strength.jc.q1_pa = model.strength.jc.q2_pa = 0.0;
+  model.strength.jc.rate_sensitivity = 0.0;
+  model.strength.heating_factor = 0.0;
+  ASSERT_GT(model.cockcroft_latham_wc, 0.0);
+  const double sigma0 = model.strength.jc.yield_pa, E = 2.0 * model.shear_modulus * (1.0 + 0.33);
+  const double expected_strain = model.cockcroft_latham_wc / sigma0 + sigma0 / E;
+  const double R = 50e-3, dx = 0.1e-3, v0 = 1500.0;
+  SphParticleStore P;
+  add_block(P, model, 0, R - 0.5e-3, R + 0.5e-3, 0.0, 1e-3, dx, v0, 0.0);
+  const int n = P.size();
+  auto mean_radius_and_speed = [&](double& r, double& v) {
+    double m = 0;
+    r = v = 0;
+    for (int i = 0; i < n; ++i) {
+      m += P.mass[i];
+      r += P.mass[i] * P.r[i];
+      v += P.mass[i] * P.vr[i];
+    }
+    r /= m;
+    v /= m;
+  };
+  double first_strain = -1, last_strain = -1, t_fractured = -1, v_fractured = 0, v_after = 0;
+  int fractured = 0;
+  const SphRun run = run_sph(P, {model}, SphParams{}, 80e-6, [&](double t, const SphStep& step) {
+    double r, v;
+    mean_radius_and_speed(r, v);
+    for (const SphStep::Fracture& f : step.fractures) {
+      EXPECT_EQ(f.mode, FailureMode::cockcroft_latham);
+      if (first_strain < 0) first_strain = std::log(r / R);
+      last_strain = std::log(r / R);
+    }
+    fractured += static_cast<int>(step.fractures.size());
+    if (fractured == n && t_fractured < 0) {
+      t_fractured = t;
+      v_fractured = v;
+    }
+    if (t_fractured > 0 && t < t_fractured + 5e-6) v_after = v;
+  });
+  ASSERT_TRUE(run.error.empty()) << run.error;
+  const double e0 = run.first.kinetic + run.first.internal, e1 = run.last.kinetic + run.last.internal;
+  std::printf(
+      "intact SPH ring: %d of %d particles fractured at hoop strains %.4f to %.4f, closed form %.4f; "
+      "radial speed %.1f m/s at the last fracture, %.1f m/s 5 us later; energy change %.2e\n",
+      fractured, n, first_strain, last_strain, expected_strain, v_fractured, v_after, (e1 - e0) / e0);
+  ASSERT_EQ(fractured, n);
+  EXPECT_GT(first_strain, 0.91 * expected_strain);
+  EXPECT_LT(last_strain, expected_strain);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_EQ(P.s_rr[i], 0.0);
+    EXPECT_GE(P.pressure[i], 0.0);
+  }
+  EXPECT_NEAR(v_after, v_fractured, 1e-3 * v_fractured);
+  EXPECT_LT(std::abs(e1 - e0), 1e-3 * e0);
 }

@@ -24,6 +24,7 @@ struct Shot {
   int sph_particles = 0;
   double max_abs_pressure = 0;  // over the SPH particles at the end
   bool des_pair_force = false;  // a DES particle–particle contact force acted in some step
+  int intact_sph = 0, intact_sph_stressed = 0;  // SPH particles not fractured; those with a deviator
   State final_state;
 };
 
@@ -52,8 +53,12 @@ Shot run_shot(const Scene& scene) {
   const State& s = sim.state();
   shot.mass1 = total_mass(s);
   shot.sph_particles = s.sph.size();
-  for (int i = 0; i < s.sph.size(); ++i)
+  for (int i = 0; i < s.sph.size(); ++i) {
     shot.max_abs_pressure = std::max(shot.max_abs_pressure, std::abs(s.sph.pressure[i]));
+    if (s.sph.fractured[i]) continue;
+    ++shot.intact_sph;
+    if (s.sph.s_rr[i] != 0.0 || s.sph.s_zz[i] != 0.0 || s.sph.s_rz[i] != 0.0) ++shot.intact_sph_stressed;
+  }
   shot.final_state.nodes = s.nodes;
   shot.final_state.particles = s.particles;
   return shot;
@@ -131,6 +136,22 @@ TEST(SphCoupling, SphIsTheDefaultBitForBit) {
   EXPECT_EQ(absent.final_state.nodes.vz, sph.final_state.nodes.vz);
   EXPECT_EQ(absent.final_state.particles.z, sph.final_state.particles.z);
   EXPECT_EQ(absent.final_state.particles.vz, sph.final_state.particles.vz);
+}
+
+// A particle a distortion safeguard made did not fail: it keeps its element's strength and
+// tension (sph_materials.hpp) until a criterion fractures it, and the run counts those
+// (sph_fractured_later). On this shot two elements fold (their corners cross) and one of their
+// particles fractures later; the intact ones must be exactly the rest, and carry a deviator.
+TEST(SphCoupling, SafeguardParticlesKeepTheirStrengthUntilTheyFracture) {
+  const Shot& sph = sph_shot();
+  const int split = ConversionParams::from(shot_scene("sph").solver).split;
+  std::printf("%d elements converted by a safeguard, %d of their particles fractured later, %d intact (%d stressed)\n",
+              sph.result.converted_by_distortion, sph.result.sph_fractured_later, sph.intact_sph,
+              sph.intact_sph_stressed);
+  ASSERT_GT(sph.result.converted_by_distortion, 0);
+  EXPECT_EQ(sph.intact_sph, split * split * sph.result.converted_by_distortion - sph.result.sph_fractured_later);
+  EXPECT_EQ(sph.intact_sph_stressed, sph.intact_sph);
+  EXPECT_EQ(des_shot().result.sph_fractured_later, 0);
 }
 
 namespace {
