@@ -96,7 +96,8 @@ target_link_libraries(hvi PRIVATE hvi_solver hvi_campaign hvi_db hvi_study hvi_s
 #   slow         the extreme stability cases, each bounded in wall time (also labelled stability).
 set(HVI_UNIT_TESTS test_sph test_material_point test_ble_equations test_bisection test_mesher test_config
                    test_penalty_contact test_section_svg test_measurements test_outcome
-                   test_failure_regularisation test_json_document test_hexahedron test_failure_transition)
+                   test_failure_regularisation test_json_document test_hexahedron test_failure_transition
+                   test_time_step_control)
 set(HVI_SLOW_TESTS test_stability)
 enable_testing()
 include(GoogleTest)

@@ -103,6 +103,9 @@ struct RunResult {
   // Steps whose size each constraint set, in StepLimiter's order (time_step_control.hpp: element,
   // solid contact, particle contact, SPH particles): what the run's steps went to.
   std::array<long, 4> steps_limited_by{};
+  // The steps against the elements' own CFL step (time_step_control.hpp StepRatioTally): steps
+  // taken over those the elements alone would need, the fraction within 1.5x of it, the worst.
+  double steps_over_element_cfl = 1, steps_within_1_5_element_cfl = 1, worst_step_vs_element_cfl = 1;
   int elements = 0;
   int nodes = 0;
   int particles = 0;

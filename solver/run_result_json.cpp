@@ -75,6 +75,9 @@ json to_json(const RunResult& result) {
                            {"solid_contact", result.steps_limited_by[1]},
                            {"particle_contact", result.steps_limited_by[2]},
                            {"sph_particles", result.steps_limited_by[3]}};
+  j["step_vs_element_cfl"] = {{"steps_ratio", finite_or_null(result.steps_over_element_cfl)},
+                              {"fraction_within_1_5", finite_or_null(result.steps_within_1_5_element_cfl)},
+                              {"worst", finite_or_null(result.worst_step_vs_element_cfl)}};
   j["momentum_error"] = finite_or_null(result.momentum_error);
   j["hourglass_fraction"] = finite_or_null(result.hourglass_fraction);
   j["us_per_element_cycle"] = finite_or_null(result.us_per_element_cycle);

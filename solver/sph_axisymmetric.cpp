@@ -70,9 +70,9 @@ void artificial_stress(double eps, double s_rr, double s_zz, double s_rz, double
   R_rz = c * s * (r1 - r2);
 }
 
-// Smallest det B at which an intact particle's rates are corrected: a particle at a straight free
-// surface has det B about 1/2, at a corner about 1/4; below a tenth it has too few neighbours for B
-// to be trusted.
+// Smallest det B at which an intact particle's gradient is corrected (SphParams::gradient_correction):
+// a particle at a straight free surface has det B about 1/2, at a corner about 1/4; below a tenth
+// it has too few neighbours for B to be trusted.
 constexpr double kSphMinCorrectionDeterminant = 0.1;
 
 // Symmetrised kernel gradient, grad_a W_ab = (1/2)(W'(d, h_a) + W'(d, h_b)) x_ab / d.
@@ -80,20 +80,15 @@ double symmetric_slope_over_distance(double d, double ha, double hb) {
   return 0.5 * (sph_kernel_slope_rz(d, ha) + sph_kernel_slope_rz(d, hb)) / d;
 }
 
-// The gradient correction of intact particles (Randles & Libersky, CMAME 139, 375, 1996; Bonet &
-// Lok, CMAME 180, 97, 1999). The plain sum for the velocity gradient gives L B, with
-//   B_a = -(1/eta_a) sum_b m_b (x_a - x_b) (x) grad_a W_ab,
-// the identity inside a uniform lattice but short of it within a kernel's reach of a free surface,
-// where the sum misses part of the in-plane contraction that a hoop stretch brings. Measured on a
-// plastically expanding ring (tests/test_sph.cpp IntactRing...): the whole section went into a
-// spurious in-plane tension (p = -200 MPa in the section's middle, against the -sigma_0/3 = -98 MPa
-// of uniaxial hoop tension) and fractured at a third of the Cockcroft–Latham strain, from the
-// surface inward. Corrected, an intact particle's rates are L B^-1, and its stress acts in the
-// pair force through B^-T grad W, the gradient its rates use, so that force and rate stay
-// conjugate (the work of the forces is the stress power; the pair forces still cancel). Fractured
-// debris carries no tension, so the deficit only holds its density at the zero-pressure floor; it
-// keeps the plain gradient (B^-1 = I). Skipped too where det B falls below a tenth: at a straight
-// free surface det B is about 1/2, at a corner about 1/4, below that too few neighbours to trust.
+// The gradient correction of intact particles (SphParams::gradient_correction; Randles & Libersky,
+// CMAME 139, 375, 1996; Bonet & Lok, CMAME 180, 97, 1999). With the neighbours' own volumes
+// m_b / eta_b as weights, the sum for the velocity gradient gives L B with
+//   B_a = -sum_b (m_b / eta_b) (x_a - x_b) (x) grad_a W_ab,
+// the identity inside a body but short of it within a kernel's reach of a free surface. Corrected,
+// an intact particle's rates are L B^-1 (exact for a linear field), and its stress acts in the
+// pair force as sigma_a / (rho_a eta_b) B_a^-T grad W, conjugate to those rates (the forces' work
+// is the stress power; the pair forces still cancel); its Courant step shrinks by the square root
+// of B^-1's norm. Fractured particles keep B^-1 = I. Skipped where det B falls below a tenth.
 void correction_matrices(const SphParticleStore& P, SphWorkspace& w, int n) {
   for (auto* v : {&w.binv_rr, &w.binv_rz, &w.binv_zr, &w.binv_zz}) v->assign(n, 0.0);
   const int npairs = w.pairs.size();
@@ -105,14 +100,14 @@ void correction_matrices(const SphParticleStore& P, SphWorkspace& w, int n) {
     const double g = symmetric_slope_over_distance(std::sqrt(dr * dr + dz * dz), P.h[i], P.h[j]);
     const double gr = g * dr, gz = g * dz;
     if (!P.fractured[i]) {
-      const double ca = -P.mass[j] / (P.density[i] * std::abs(w.r[a]));
+      const double ca = -P.mass[j] / (P.density[j] * std::abs(w.r[b]));
       w.binv_rr[i] += ca * dr * gr;
       w.binv_rz[i] += ca * dr * gz;
       w.binv_zr[i] += ca * dz * gr;
       w.binv_zz[i] += ca * dz * gz;
     }
     if (b < n && !P.fractured[j]) {  // for b both signs reversed, as in L
-      const double cb = -P.mass[i] / (P.density[j] * std::abs(w.r[b]));
+      const double cb = -P.mass[i] / (P.density[i] * std::abs(w.r[a]));
       w.binv_rr[j] += cb * dr * gr;
       w.binv_rz[j] += cb * dr * gz;
       w.binv_zr[j] += cb * dz * gr;
@@ -169,7 +164,9 @@ std::string calc_sph_accelerations(SphParticleStore& P, const SphParams& params,
   find_sph_pairs(np, w.r.data(), w.z.data(), w.h.data(), w.cells, w.pairs);
   const int npairs = w.pairs.size();
 
-  const bool any_intact = std::find(P.fractured.begin(), P.fractured.end(), 0) != P.fractured.end();
+  // The gradient correction (SphParams::gradient_correction), where an intact particle needs it.
+  const bool any_intact =
+      params.gradient_correction && std::find(P.fractured.begin(), P.fractured.end(), 0) != P.fractured.end();
   if (any_intact) correction_matrices(P, w, n);
   else
     for (auto* v : {&w.binv_rr, &w.binv_rz, &w.binv_zr, &w.binv_zz}) v->clear();
@@ -216,8 +213,16 @@ std::string calc_sph_accelerations(SphParticleStore& P, const SphParams& params,
     const double g = symmetric_slope_over_distance(d, ha, hb);
     const double gr = g * dr, gz = g * dz;  // grad_a W_ab
     // Stress: [sigma_a/(rho_a^2 r_a) + sigma_b/(rho_b^2 r_b)] . grad W
-    const double f_r = (w.stress_rr[a] + w.stress_rr[b]) * gr + (w.stress_rz[a] + w.stress_rz[b]) * gz;
-    const double f_z = (w.stress_zr[a] + w.stress_zr[b]) * gr + (w.stress_zz[a] + w.stress_zz[b]) * gz;
+    double f_r = (w.stress_rr[a] + w.stress_rr[b]) * gr + (w.stress_rz[a] + w.stress_rz[b]) * gz;
+    double f_z = (w.stress_zr[a] + w.stress_zr[b]) * gr + (w.stress_zz[a] + w.stress_zz[b]) * gz;
+    if (any_intact && (!P.fractured[i] || !P.fractured[j])) {
+      // An intact particle's stress term carries its neighbour's area density, sigma_a /
+      // (rho_a eta_b) B_a^-T, conjugate to its rates' volume weights m_b / eta_b (correction_matrices).
+      const double eta_a = P.density[i] * std::abs(w.r[a]), eta_b = P.density[j] * std::abs(w.r[b]);
+      const double qa = P.fractured[i] ? 1.0 : eta_a / eta_b, qb = P.fractured[j] ? 1.0 : eta_b / eta_a;
+      f_r = (qa * w.stress_rr[a] + qb * w.stress_rr[b]) * gr + (qa * w.stress_rz[a] + qb * w.stress_rz[b]) * gz;
+      f_z = (qa * w.stress_zr[a] + qb * w.stress_zr[b]) * gr + (qa * w.stress_zz[a] + qb * w.stress_zz[b]) * gz;
+    }
     // Artificial stress, weighted by (W(d)/W(dp))^n with dp the mean spacing h / smoothing_factor.
     double x_r = 0, x_z = 0;
     if (params.artificial_stress > 0.0) {
@@ -314,21 +319,24 @@ SphStep update_sph_material(SphParticleStore& P, const SphMaterials& materials, 
     const double gr = g * dr, gz = g * dz;
     const double ur = w.vr[a] - w.vr[b], uz = w.vz[a] - w.vz[b];
     // L_a = -(1/eta_a) sum m_b (v_a - v_b) (x) grad_a W; for b the same with both signs reversed.
-    const double ca = -P.mass[j] / (P.density[i] * std::abs(w.r[a]));
+    const bool corrected = !w.binv_rr.empty();  // intact particles' rates take volume weights m_b / eta_b
+    const double ca =
+        -P.mass[j] / (corrected && !P.fractured[i] ? P.density[j] * std::abs(w.r[b]) : P.density[i] * std::abs(w.r[a]));
     w.l_rr[i] += ca * ur * gr;
     w.l_rz[i] += ca * ur * gz;
     w.l_zr[i] += ca * uz * gr;
     w.l_zz[i] += ca * uz * gz;
     if (b < n) {
-      const double cb = -P.mass[i] / (P.density[j] * std::abs(w.r[b]));
+      const double cb = -P.mass[i] / (corrected && !P.fractured[j] ? P.density[i] * std::abs(w.r[a])
+                                                                   : P.density[j] * std::abs(w.r[b]));
       w.l_rr[j] += cb * ur * gr;
       w.l_rz[j] += cb * ur * gz;
       w.l_zr[j] += cb * uz * gr;
       w.l_zz[j] += cb * uz * gz;
     }
   }
-  // An intact particle's in-plane rates with the correction of its forces (correction_matrices):
-  // L <- L B^-1, exact for a linear velocity field. The hoop rate v_r / r is exact already.
+  // With the gradient correction, an intact particle's in-plane rates are L B^-1
+  // (correction_matrices). The hoop rate v_r / r is exact already.
   if (!w.binv_rr.empty())
     for (int i = 0; i < n; ++i) {
       if (P.fractured[i]) continue;
@@ -441,7 +449,14 @@ SphStep update_sph_material(SphParticleStore& P, const SphMaterials& materials, 
     }
     P.sound_speed[i] = c;
     const double h = smoothing_length(params, P, i, rho, std::abs(P.r[i] + dt * P.vr[i]));  // at x^{n+1}
-    const double signal = std::max(alpha, 1.0) * c + beta * w.max_mu[i];  // SphParams::courant
+    double signal = std::max(alpha, 1.0) * c + beta * w.max_mu[i];  // SphParams::courant
+    if (!w.binv_rr.empty() && !P.fractured[i]) {
+      // The correction stiffens the particle by up to B^-1's norm (row sums bound its eigenvalues),
+      // and the wave speed with its square root.
+      const double norm =
+          std::max(std::abs(w.binv_rr[i]) + std::abs(w.binv_rz[i]), std::abs(w.binv_zr[i]) + std::abs(w.binv_zz[i]));
+      signal *= std::sqrt(std::max(1.0, norm));
+    }
     dt_next = std::min(dt_next, params.courant * h / signal);
     // and a volume change per step of at most max_volume_strain (SphParams).
     if (d.trace != 0.0) dt_next = std::min(dt_next, params.max_volume_strain / std::abs(d.trace));

@@ -69,6 +69,18 @@ struct SphParams {
   double min_density_fraction = 0.25;
   // The axis correction (sph_axisymmetric.cpp, docs/solver.md); off only to measure what it does.
   bool axis_correction = true;
+  // The gradient correction of intact particles (sph_axisymmetric.cpp correction_matrices). The
+  // plain sums miss part of an intact body's in-plane contraction within a kernel's reach of a
+  // free surface: a thin ring stretched plastically round the hoop went into a spurious in-plane
+  // tension (p = -200 MPa mid-section against the -sigma_0/3 = -98 MPa of uniaxial hoop tension)
+  // and fractured from the surface inward, its outer rows at 0.35 of the Cockcroft–Latham strain;
+  // corrected, every particle at 0.91–0.95 of it (tests/test_sph.cpp IntactRing...). Off in runs:
+  // there the intact particles are a few folded elements' (sph_materials.hpp), lone among
+  // fractured debris and element faces, where B measures that neighbourhood and not a surface
+  // of their body, and on a 9 km/s Whipple run (1.02 mm, 8 of them) the correction took 24,338
+  // steps with an energy error of 2.4 % against 14,890 and 1.6 % without it (docs/solver.md
+  // "Intact SPH particles").
+  bool gradient_correction = false;
 };
 
 // The smallest radius a ring particle of mass m per radian and density rho can have: its

@@ -42,6 +42,7 @@ StepChoice next_time_step(const StepConstraints& c, double dt_first, const TimeS
   // Once the limiting element converts, or only particles in free flight remain, the step may grow
   // back, but never beyond twice the first.
   choice.dt = std::min(dt_next, 2.0 * dt_first);
+  choice.dt_elements = std::min(dt_elements, 2.0 * dt_first);
   return choice;
 }
 

@@ -3,6 +3,7 @@
 // stiffest element's CFL step, the solid contact's and the particle contact's closing-speed
 // limits, the SPH particles' Courant step — guarded against NaN and collapse, and capped at twice the first step (the particle
 // springs' stability bound, contact_forces.hpp). A pure reduction: it says which constraint won.
+#include <algorithm>
 #include <limits>
 #include <string>
 
@@ -28,12 +29,32 @@ struct StepConstraints {
 
 struct StepChoice {
   double dt = 0;
+  double dt_elements = 0;  // the elements' own step (CFL safety and the 2 dt_first cap applied)
   StepLimiter limited_by = StepLimiter::element;
   std::string error;  // not finite, or collapsed: the run stops
   bool ok() const { return error.empty(); }
 };
 
 StepChoice next_time_step(const StepConstraints& c, double dt_first, const TimeStepParams& params);
+
+// How far a run's steps fell below the elements' own step (issue 13 aims at 1.5x at most): what
+// the contacts and the SPH particles cost in steps beyond the mesh's.
+struct StepRatioTally {
+  long steps = 0;
+  long within_1_5 = 0;  // steps with dt_elements / dt <= 1.5
+  double element_steps = 0;  // sum of dt / dt_elements: the steps the elements alone would need
+  double worst = 1;  // the largest dt_elements / dt
+  void add(const StepChoice& c) {
+    const double ratio = c.dt_elements / c.dt;
+    ++steps;
+    if (ratio <= 1.5) ++within_1_5;
+    element_steps += 1.0 / ratio;
+    worst = std::max(worst, ratio);
+  }
+  // Steps taken over the steps the elements' CFL alone would have needed for the same time.
+  double steps_ratio() const { return element_steps > 0 ? steps / element_steps : 1.0; }
+  double fraction_within_1_5() const { return steps > 0 ? static_cast<double>(within_1_5) / steps : 1.0; }
+};
 
 // The elements' stable step in the initial state (before the CFL safety factor).
 double initial_element_time_step(const State& s, const ViscosityParams& viscosity);

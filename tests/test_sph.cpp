@@ -333,12 +333,14 @@ TEST(SphVerification, AxisKeepsAUniformStateUniform) {
 // contraction (the ring thins as it stretches) with about alpha rho c h eps_dot / 2, 28 MPa at
 // the start and 10 MPa at fracture (h and v / r both fall as the ring grows), which the section
 // balances with as much in-plane tension; that adds to sigma_1 and fractures it early by 3–9% of
-// the strain. So every particle must fracture between 9% early and on time (measured: 0.909 to
+// the strain. So every particle must fracture between 9% early and on time (measured: 0.911 to
 // 0.950 against 0.954), and from then on, with no strength and no tension, coast: the radial
 // velocity changes by less than 0.1% over the next 5 us (the hoop stress took 1.2 m/s per us
 // before, 0.4% in 5 us). The energy is kept within 0.1%, as for the elastic ring above (measured:
-// 4e-6). Without the gradient correction (sph_axisymmetric.cpp correction_matrices) the free
-// surfaces dragged the section into tension and its outer rows fractured at 0.35.
+// 2e-6). This needs the gradient correction (SphParams::gradient_correction; off in runs, where
+// intact particles are lone folded elements): with the plain sums the free surfaces drag the
+// section into tension and its outer rows fracture at about a third of the strain, which the
+// test checks too, so that the deficit the correction removes stays measured.
 TEST(SphVerification, IntactRingFracturesAtTheCockcroftLathamStrain) {
   PartModel model = aa6061_model(EosKind::mie_gruneisen, StrengthKind::mjc);
   model.strength.jc.q1_pa = model.strength.jc.q2_pa = 0.0;
@@ -364,7 +366,10 @@ TEST(SphVerification, IntactRingFracturesAtTheCockcroftLathamStrain) {
   };
   double first_strain = -1, last_strain = -1, t_fractured = -1, v_fractured = 0, v_after = 0;
   int fractured = 0;
-  const SphRun run = run_sph(P, {model}, SphParams{}, 80e-6, [&](double t, const SphStep& step) {
+  SphParams params;
+  params.gradient_correction = true;
+  const SphParticleStore start = P;
+  const SphRun run = run_sph(P, {model}, params, 80e-6, [&](double t, const SphStep& step) {
     double r, v;
     mean_radius_and_speed(r, v);
     for (const SphStep::Fracture& f : step.fractures) {
@@ -394,4 +399,21 @@ TEST(SphVerification, IntactRingFracturesAtTheCockcroftLathamStrain) {
   }
   EXPECT_NEAR(v_after, v_fractured, 1e-3 * v_fractured);
   EXPECT_LT(std::abs(e1 - e0), 1e-3 * e0);
+
+  // The plain sums: the first fracture below half the closed form.
+  SphParticleStore plain = start;
+  double plain_first = -1;
+  const SphRun uncorrected = run_sph(plain, {model}, SphParams{}, 40e-6, [&](double, const SphStep& step) {
+    if (plain_first >= 0 || step.fractures.empty()) return;
+    double m = 0, r = 0;
+    for (int i = 0; i < n; ++i) {
+      m += plain.mass[i];
+      r += plain.mass[i] * plain.r[i];
+    }
+    plain_first = std::log(r / m / R);
+  });
+  ASSERT_TRUE(uncorrected.error.empty()) << uncorrected.error;
+  std::printf("without the gradient correction: first fracture at hoop strain %.4f\n", plain_first);
+  EXPECT_GT(plain_first, 0.0);
+  EXPECT_LT(plain_first, 0.5 * expected_strain);
 }

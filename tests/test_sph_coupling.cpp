@@ -241,7 +241,7 @@ TEST(SphCoupling, HypervelocityReleaseKeepsTheEnergyLedger) {
 // collapsed step twice, "compressed beyond the equation of state's range" once: a vaporised
 // particle expanding without bound, and the axis correction feeding a hot particle's own pressure
 // back; sph_axisymmetric.hpp SphParams::min_density_fraction). Run whole, each must end ok with
-// the energy ledger within 1% (they reach 1.5e-3 to 2.0e-3). (The momentum error is not asserted:
+// the energy ledger within 1% (they reach 1.2e-3 to 2.2e-3; 1.5e-3 to 2.0e-3 before intact particles). (The momentum error is not asserted:
 // the plates' fixed edges take momentum out once the wave reaches them, 4e-5 to 4e-4 here and
 // 4% in a DES run to 60 us.)
 TEST(SphCoupling, VaporisedDebrisAt14KmsRunsToTheEnd) {
@@ -261,5 +261,11 @@ TEST(SphCoupling, VaporisedDebrisAt14KmsRunsToTheEnd) {
     std::printf("  steps limited by the elements %ld, solid contact %ld, particle contact %ld, SPH %ld\n", by[0], by[1],
                 by[2], by[3]);
     EXPECT_EQ(by[0] + by[1] + by[2] + by[3], r.steps) << d;
+    // And how far its steps fell below the elements' own (time_step_control.hpp).
+    std::printf("  steps over the elements' CFL alone %.3f, %.1f%% within 1.5x, worst %.2fx\n",
+                r.steps_over_element_cfl, 100 * r.steps_within_1_5_element_cfl, r.worst_step_vs_element_cfl);
+    EXPECT_GE(r.steps_over_element_cfl, 1.0) << d;
+    EXPECT_LE(r.steps_over_element_cfl, r.worst_step_vs_element_cfl) << d;
+    EXPECT_GE(r.steps_within_1_5_element_cfl, by[0] / static_cast<double>(r.steps)) << d;
   }
 }
