@@ -241,9 +241,9 @@ TEST(SphCoupling, HypervelocityReleaseKeepsTheEnergyLedger) {
 // collapsed step twice, "compressed beyond the equation of state's range" once: a vaporised
 // particle expanding without bound, and the axis correction feeding a hot particle's own pressure
 // back; sph_axisymmetric.hpp SphParams::min_density_fraction). Run whole, each must end ok with
-// the energy ledger within 1% (they reach 1.2e-3 to 2.2e-3; 1.5e-3 to 2.0e-3 before intact particles). (The momentum error is not asserted:
-// the plates' fixed edges take momentum out once the wave reaches them, 4e-5 to 4e-4 here and
-// 4% in a DES run to 60 us.)
+// the energy ledger within 1% (they reach 1.2e-3 to 2.2e-3; 1.5e-3 to 2.0e-3 before intact
+// particles). (The momentum error is not asserted: the plates' fixed edges take momentum out once
+// the wave reaches them, 4e-5 to 4e-4 here and 4% in a DES run to 60 us.)
 TEST(SphCoupling, VaporisedDebrisAt14KmsRunsToTheEnd) {
   for (const char* d : {"3.6031", "3.6281", "3.6531"}) {
     const Scene scene =
