@@ -44,7 +44,7 @@ const char* const study_help =
     "    logistic fit of failure against diameter: d50, its 90% interval, the 10-90% width, where both\n"
     "    verdicts occur. Writes DIR/failure_transition.{json,svg,md}; runs are stored in --db.\n"
     "  hvi study stability [--case ID ...] [--out DIR] [--jobs N] [--json]\n"
-    "    the stability suite (the cases of ctest -L stability). Writes DIR/stability.{json,md}.\n"
+    "    the stability suite (the cases of ctest -R Stability). Writes DIR/stability.{json,md}.\n"
     "  hvi study report [--dir DIR] [--out DIR]\n"
     "    collects every study under DIR (default docs/studies) into DIR/report.md and report.html.\n"
     "Defaults: --out out/study/<name>, --jobs 1 (wall times are comparable only one run at a time).\n";

@@ -303,7 +303,7 @@ std::vector<Block> stability_report(const json& doc, int heading_level) {
       "non-finite number in its output, never an outcome from a run in error. " +
       std::to_string(doc.value("passed", 0)) + "/" + std::to_string(doc.value("total", 0)) + " pass; suite wall time " +
       format("%.1f", json_number(doc, "wall_s")) + " s" + machine_text(doc.value("machine", json())) +
-      ". The same cases run under ctest (`ctest -L stability`, tests/test_stability.cpp).";
+      ". The same cases run under ctest (`ctest -R Stability`, tests/test_stability.cpp).";
   out.push_back(paragraph(intro));
   Table t;
   t.left_columns = 2;
