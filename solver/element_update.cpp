@@ -97,12 +97,7 @@ ElementUpdate update_elems(State& s, const ElementUpdateParams& params, double d
     if (failure) {
       // Cockcroft–Latham damage of this step (failure.hpp); the criteria read it after the update,
       // averaged over the material length (failure_check.hpp).
-      const double dp = mp.plastic_strain_increment;
-      if (dp > 0.0 && model.cockcroft_latham_wc > 0.0) {
-        const double s1 =
-            largest_principal_stress(st.s_rr - pu.pressure, st.s_zz - pu.pressure, st.s_tt - pu.pressure, st.s_rz);
-        if (s1 > 0.0) elems.damage[e] += cockcroft_latham_increment(s1, dp, model.cockcroft_latham_wc);
-      }
+      elems.damage[e] += cockcroft_latham_damage_step(model, st, pu.pressure, mp.plastic_strain_increment);
     }
 
     const double k = eos_bulk_stiffness(model.eos, mu, pu.energy / v0, pu.pressure);

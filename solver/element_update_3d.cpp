@@ -110,14 +110,8 @@ ElementUpdate update_hexes(State3& s, const ElementUpdateParams& params, double 
     elems.volume[e] = v_new;
     counted[e] = 1;
     s.element_energy[e] = pu.energy;
-    if (failure) {  // the step's Cockcroft–Latham damage (failure.hpp); the criteria read it after the update
-      const double dp = mp.plastic_strain_increment;
-      if (dp > 0.0 && model.cockcroft_latham_wc > 0.0) {
-        const double p = pu.pressure;
-        const double s1 = largest_principal_stress(st.s_xx - p, st.s_yy - p, st.s_zz - p, st.s_xy, st.s_yz, st.s_zx);
-        if (s1 > 0.0) elems.damage[e] += cockcroft_latham_increment(s1, dp, model.cockcroft_latham_wc);
-      }
-    }
+    // the step's Cockcroft–Latham damage (failure.hpp); the criteria read it after the update
+    if (failure) elems.damage[e] += cockcroft_latham_damage_step(model, st, pu.pressure, mp.plastic_strain_increment);
     const double k = eos_bulk_stiffness(model.eos, mu, pu.energy / v0, pu.pressure);
     const double c = sound_speed(model, k, rho);
     if (!(c > 0.0 && std::isfinite(c))) {

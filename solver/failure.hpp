@@ -39,6 +39,23 @@ inline double cockcroft_latham_increment(double sigma_1, double plastic_strain_i
   return sigma_1 > 0.0 ? sigma_1 * plastic_strain_increment / wc : 0.0;
 }
 
+// The Cockcroft–Latham damage a material point takes over a step: its plastic strain increment
+// dp under the largest principal stress of sigma = s - p I (0 without plastic flow, without a Wc,
+// or under compression). The axisymmetric layout and the 3D one.
+inline double cockcroft_latham_damage_step(const PartModel& model, const DeviatoricState& s, double pressure,
+                                           double dp) {
+  if (!(dp > 0.0 && model.cockcroft_latham_wc > 0.0)) return 0.0;
+  const double s1 = largest_principal_stress(s.s_rr - pressure, s.s_zz - pressure, s.s_tt - pressure, s.s_rz);
+  return cockcroft_latham_increment(s1, dp, model.cockcroft_latham_wc);
+}
+inline double cockcroft_latham_damage_step(const PartModel& model, const DeviatoricState3& s, double pressure,
+                                           double dp) {
+  if (!(dp > 0.0 && model.cockcroft_latham_wc > 0.0)) return 0.0;
+  const double s1 =
+      largest_principal_stress(s.s_xx - pressure, s.s_yy - pressure, s.s_zz - pressure, s.s_xy, s.s_yz, s.s_zx);
+  return cockcroft_latham_increment(s1, dp, model.cockcroft_latham_wc);
+}
+
 // The critical temperature at density ratio eta = rho / rho0: melting rises with compression, and
 // Tc = 0.9 Tm (SPEC §1) scales with it as the melt temperature does in the Steinberg–Cochran–Guinan
 // (Lindemann) law, Tm(eta) = Tm0 exp(2a (1 - 1/eta)) eta^(2 (Gamma0 - a - 1/3)), with the

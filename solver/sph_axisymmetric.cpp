@@ -213,16 +213,19 @@ std::string calc_sph_accelerations(SphParticleStore& P, const SphParams& params,
     const double g = symmetric_slope_over_distance(d, ha, hb);
     const double gr = g * dr, gz = g * dz;  // grad_a W_ab
     // Stress: [sigma_a/(rho_a^2 r_a) + sigma_b/(rho_b^2 r_b)] . grad W
-    double f_r = (w.stress_rr[a] + w.stress_rr[b]) * gr + (w.stress_rz[a] + w.stress_rz[b]) * gz;
-    double f_z = (w.stress_zr[a] + w.stress_zr[b]) * gr + (w.stress_zz[a] + w.stress_zz[b]) * gz;
+    // With the gradient correction an intact particle's stress term carries its neighbour's area
+    // density, sigma_a / (rho_a eta_b) B_a^-T, conjugate to its rates' volume weights m_b / eta_b
+    // (correction_matrices); otherwise qa = qb = 1, which leaves the plain sum exact to the bit.
+    double qa = 1.0, qb = 1.0;
     if (any_intact && (!P.fractured[i] || !P.fractured[j])) {
-      // An intact particle's stress term carries its neighbour's area density, sigma_a /
-      // (rho_a eta_b) B_a^-T, conjugate to its rates' volume weights m_b / eta_b (correction_matrices).
       const double eta_a = P.density[i] * std::abs(w.r[a]), eta_b = P.density[j] * std::abs(w.r[b]);
-      const double qa = P.fractured[i] ? 1.0 : eta_a / eta_b, qb = P.fractured[j] ? 1.0 : eta_b / eta_a;
-      f_r = (qa * w.stress_rr[a] + qb * w.stress_rr[b]) * gr + (qa * w.stress_rz[a] + qb * w.stress_rz[b]) * gz;
-      f_z = (qa * w.stress_zr[a] + qb * w.stress_zr[b]) * gr + (qa * w.stress_zz[a] + qb * w.stress_zz[b]) * gz;
+      if (!P.fractured[i]) qa = eta_a / eta_b;
+      if (!P.fractured[j]) qb = eta_b / eta_a;
     }
+    const double f_r =
+        (qa * w.stress_rr[a] + qb * w.stress_rr[b]) * gr + (qa * w.stress_rz[a] + qb * w.stress_rz[b]) * gz;
+    const double f_z =
+        (qa * w.stress_zr[a] + qb * w.stress_zr[b]) * gr + (qa * w.stress_zz[a] + qb * w.stress_zz[b]) * gz;
     // Artificial stress, weighted by (W(d)/W(dp))^n with dp the mean spacing h / smoothing_factor.
     double x_r = 0, x_z = 0;
     if (params.artificial_stress > 0.0) {
@@ -309,6 +312,7 @@ SphStep update_sph_material(SphParticleStore& P, const SphMaterials& materials, 
   }
   point_velocities(w, n, P.vr.data(), P.vz.data());
   for (auto* v : {&w.l_rr, &w.l_rz, &w.l_zr, &w.l_zz}) v->assign(n, 0.0);
+  const bool corrected = !w.binv_rr.empty();  // intact particles' rates take volume weights m_b / eta_b
   for (int k = 0; k < npairs; ++k) {
     const int a = w.pairs.i[k], b = w.pairs.j[k];
     if (a >= n) continue;
@@ -319,7 +323,6 @@ SphStep update_sph_material(SphParticleStore& P, const SphMaterials& materials, 
     const double gr = g * dr, gz = g * dz;
     const double ur = w.vr[a] - w.vr[b], uz = w.vz[a] - w.vz[b];
     // L_a = -(1/eta_a) sum m_b (v_a - v_b) (x) grad_a W; for b the same with both signs reversed.
-    const bool corrected = !w.binv_rr.empty();  // intact particles' rates take volume weights m_b / eta_b
     const double ca =
         -P.mass[j] / (corrected && !P.fractured[i] ? P.density[j] * std::abs(w.r[b]) : P.density[i] * std::abs(w.r[a]));
     w.l_rr[i] += ca * ur * gr;
@@ -422,21 +425,14 @@ SphStep update_sph_material(SphParticleStore& P, const SphMaterials& materials, 
       // critical temperature at its compression (failure.hpp). Its damage is its own from here
       // on: a particle has no neighbourhood of elements to average over, and the regularised
       // value it started from is the element's (SphParticleStore::damage).
-      const double dp = mp.plastic_strain_increment;
-      if (dp > 0.0 && model.cockcroft_latham_wc > 0.0) {
-        const double s1 = largest_principal_stress(P.s_rr[i] - eos.pressure, P.s_zz[i] - eos.pressure,
-                                                   P.s_tt[i] - eos.pressure, P.s_rz[i]);
-        P.damage[i] += cockcroft_latham_increment(s1, dp, model.cockcroft_latham_wc);
-      }
+      P.damage[i] += cockcroft_latham_damage_step(model, st, eos.pressure, mp.plastic_strain_increment);
       if (const auto mode =
               material_point_failure(model, P.damage[i], mu + 1.0, P.temperature[i], eos.pressure, false)) {
         // Fractured now, as a conversion would make it (sph_coupling.cpp add_sph_particles): the
         // deviator is released (the internal energy, a scalar, is kept whole), a tension is
         // gone, and the section counts from the radius it has now.
-        P.fractured[i] = 1;
-        P.s_rr[i] = P.s_zz[i] = P.s_tt[i] = P.s_rz[i] = 0.0;
+        mark_fractured(P, i, std::abs(P.r[i] + dt * P.vr[i]));
         P.pressure[i] = std::max(P.pressure[i], 0.0);
-        P.section_radius[i] = std::abs(P.r[i] + dt * P.vr[i]);
         out.fractures.push_back({i, *mode});
       }
     }

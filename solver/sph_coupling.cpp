@@ -77,11 +77,8 @@ void SphCoupling::add_sph_particles(State& s) {
   // Its section counts from the radius it has now (SphParticleStore::section_radius). An intact
   // particle keeps its element's stress and an unbounded section (sph_materials.hpp).
   SphParticleStore& S = s.sph;
-  for (int i = first; i < S.size(); ++i) {
-    if (!S.fractured[i]) continue;
-    S.s_rr[i] = S.s_zz[i] = S.s_tt[i] = S.s_rz[i] = 0.0;
-    S.section_radius[i] = S.r[i];
-  }
+  for (int i = first; i < S.size(); ++i)
+    if (S.fractured[i]) mark_fractured(S, i, S.r[i]);
   const double dt_new = initialise_sph(s.sph, materials_, params_, work_, first);
   dt_limit_ = std::min(dt_limit_, dt_new);
 }

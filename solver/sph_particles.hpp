@@ -42,4 +42,13 @@ struct SphParticleStore {
   }
 };
 
+// A particle becomes fractured debris (at conversion or when a criterion fractures an intact
+// one): its deviator is released (the internal energy, a scalar, is kept whole, so the ledger does
+// not change) and its section counts from its radius now (section_radius above).
+inline void mark_fractured(SphParticleStore& P, int i, double radius) {
+  P.fractured[i] = 1;
+  P.s_rr[i] = P.s_zz[i] = P.s_tt[i] = P.s_rz[i] = 0.0;
+  P.section_radius[i] = radius;
+}
+
 }  // namespace hvi
