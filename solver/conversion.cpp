@@ -98,6 +98,7 @@ void push_sph_state(SphParticleStore& sph, const ElementStore& elems, const Fail
   sph.damage.push_back(entry.damage);
   sph.energy.push_back(elems.energy[e] * volume_fraction);
   sph.sound_speed.push_back(elems.sound_speed[e]);
+  sph.viscosity_factor.push_back(1.0);  // full viscosity until its own first step (SphParams::shear_limiter)
   sph.part.push_back(elems.part[e]);
   const bool fractured = entry.cause == ConversionCause::failure_criterion || entry.cause == ConversionCause::requested;
   sph.fractured.push_back(fractured ? 1 : 0);

@@ -101,6 +101,9 @@ struct SolverSpec {
   double particle_penalty = 0.4;  // s of the particle springs, k = s m* / dt_first^2
   int particles_per_element = 1;  // a converted element becomes n x n particles (1, 4 or 9; SPEC §1)
   ParticleKind particle_kind = ParticleKind::des;
+  // Balsara's shear limiter of the SPH particles' viscosity (sph_axisymmetric.hpp
+  // SphParams::shear_limiter); off only to measure what it does.
+  bool sph_shear_limiter = true;
   // Read with the particle kind's default: released with DES rings, at the criterion with SPH
   // (its particles carry the pressure on; docs/solver.md "Molten elements convert once released").
   MoltenConversion molten_conversion = MoltenConversion::released;

@@ -191,6 +191,7 @@ SolverSpec read_solver(ObjectReader r, Formulation formulation) {
   const char* kind_default = formulation == Formulation::axisymmetric ? "sph" : "des";
   s.particle_kind =
       r.choice("particle_kind", kind_default, {"des", "sph"}) == "sph" ? ParticleKind::sph : ParticleKind::des;
+  s.sph_shear_limiter = r.boolean("sph_shear_limiter", s.sph_shear_limiter);
   const char* molten_default = s.particle_kind == ParticleKind::des ? "released" : "at_criterion";
   s.molten_conversion = r.choice("molten_conversion", molten_default, {"released", "at_criterion"}) == "released"
                             ? MoltenConversion::released

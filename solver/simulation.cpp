@@ -39,7 +39,11 @@ Simulation::Simulation(const Scene& scene, const RunOptions& options)
       state_(initial_state(scene, element_update_.models)),
       failure_check_(state_, element_update_.models, scene.solver.molten_conversion == MoltenConversion::released),
       output_(scene, options.output_dir) {
-  if (scene.solver.particle_kind == ParticleKind::sph) sph_ = std::make_unique<SphCoupling>(element_update_.models);
+  if (scene.solver.particle_kind == ParticleKind::sph) {
+    SphParams sph_params;
+    sph_params.shear_limiter = scene.solver.sph_shear_limiter;
+    sph_ = std::make_unique<SphCoupling>(element_update_.models, sph_params);
+  }
   result_.elements = state_.elems.size();
   result_.nodes = state_.nodes.size();
 }

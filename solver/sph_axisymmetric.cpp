@@ -149,6 +149,7 @@ double initialise_sph(SphParticleStore& P, const SphMaterials& materials, const 
     P.sound_speed[i] = sound_speed(m, k, P.density[i]);
     dt = std::min(dt, params.courant * P.h[i] / (std::max(params.viscosity_linear, 1.0) * P.sound_speed[i]));
   }
+  P.viscosity_factor.resize(n, 1.0);  // SphParams::shear_limiter; a store built field by field lacks it
   work.max_mu.assign(n, 0.0);
   return dt;
 }
@@ -242,7 +243,9 @@ std::string calc_sph_accelerations(SphParticleStore& P, const SphParams& params,
       const double mu = h_mean * v_dot_x / (d * d + 0.01 * h_mean * h_mean);
       const double c = 0.5 * (P.sound_speed[i] + P.sound_speed[j]), rho = 0.5 * (P.density[i] + P.density[j]);
       const double r_mean = 0.5 * (P.r[i] + P.r[j]);
-      const double Pi = (-alpha * c * mu + beta * mu * mu) / (rho * r_mean);
+      // Balsara's factor on the linear term (SphParams::shear_limiter); a ghost carries its particle's.
+      const double shear = params.shear_limiter ? 0.5 * (P.viscosity_factor[i] + P.viscosity_factor[j]) : 1.0;
+      const double Pi = (-shear * alpha * c * mu + beta * mu * mu) / (rho * r_mean);
       x_r -= Pi * gr;
       x_z -= Pi * gz;
       w.max_mu[i] = std::max(w.max_mu[i], -mu);
@@ -454,6 +457,11 @@ SphStep update_sph_material(SphParticleStore& P, const SphMaterials& materials, 
       signal *= std::sqrt(std::max(1.0, norm));
     }
     dt_next = std::min(dt_next, params.courant * h / signal);
+    // Balsara's factor for the next step's viscosity (SphParams::shear_limiter), from this step's
+    // rates: the signal keeps the unlimited viscosity, so the step does not grow with the factor.
+    const double divergence = std::abs(d.trace), curl = std::abs(w.l_rz[i] - w.l_zr[i]);
+    const double denominator = divergence + curl + 1e-4 * c / h;
+    P.viscosity_factor[i] = denominator > 0.0 ? divergence / denominator : 1.0;
     // and a volume change per step of at most max_volume_strain (SphParams).
     if (d.trace != 0.0) dt_next = std::min(dt_next, params.max_volume_strain / std::abs(d.trace));
   }

@@ -67,6 +67,24 @@ struct SphParams {
   // vaporisation, outside the fit), and a particle held there has no pressure (the voids open as at
   // the zero-pressure floor; docs/solver.md "SPH debris that runs").
   double min_density_fraction = 0.25;
+  // Balsara's shear limiter (J. Comput. Phys. 121, 357, 1995, eq. 4.2): the linear term of the
+  // pair's viscosity, -alpha c mu, is multiplied by (f_i + f_j) / 2, with per particle
+  //   f = |div v| / (|div v| + |curl v| + 1e-4 c / h),
+  // in the r–z plane div v = D_rr + D_zz + v_r / r (the hoop rate included) and curl v the hoop
+  // component dv_r/dz - dv_z/dr. A shock compresses (f -> 1); shear and isochoric plastic flow
+  // (tr D ~ 0: a ring stretched round the hoop contracting in its section, the debris sliding
+  // along a hole's lip) are not shocks, and without the limiter the viscosity's in-plane stress
+  // fractured a thin ring's particles 3–9 % before the Cockcroft–Latham strain, with it within
+  // 3 % either side (tests/test_sph.cpp IntactRing...). The quadratic term beta mu^2 is left
+  // whole: it is second order in the approach speed, so negligible where mu << c (the smooth
+  // flows above), and it is what keeps particles from interpenetrating in a strong shock
+  // (Monaghan, Annu. Rev. Astron. Astrophys. 30, 543, 1992, section 2.3), which a noisy curl at
+  // a sliding interface must not switch off: with both terms limited, coarse impactor particles
+  // at 7 km/s on 0.05 mm ones (the stability case tiny_elements_contact) crushed one to no real
+  // sound speed after an energy error of 6.7 %. The gradient is that of the last step's
+  // velocity, which is the velocity the viscosity acts on (v^{n-1/2}); a particle not stepped
+  // yet has f = 1.
+  bool shear_limiter = true;
   // The axis correction (sph_axisymmetric.cpp, docs/solver.md); off only to measure what it does.
   bool axis_correction = true;
   // The gradient correction of intact particles (sph_axisymmetric.cpp correction_matrices). The

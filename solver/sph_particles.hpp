@@ -27,6 +27,9 @@ struct SphParticleStore {
   std::vector<double> damage;
   std::vector<double> energy;  // internal energy per radian (J/rad)
   std::vector<double> sound_speed;  // from the EOS tangent, for the viscosity and the time step
+  // Balsara's shear factor f of the viscosity, in [0, 1], from the velocity gradient of the last
+  // step (sph_axisymmetric.hpp SphParams::shear_limiter); 1 for a particle not stepped yet.
+  std::vector<double> viscosity_factor;
   std::vector<int> part;  // origin part: indexes the PartModel list
   // 1: fractured material (no strength, no tension); 0: intact, with its part's own models until
   // a failure criterion fractures it (sph_materials.hpp).
@@ -37,6 +40,7 @@ struct SphParticleStore {
     for (auto* v : {&r, &z, &vr, &vz, &mass, &density, &h, &section_radius, &pressure, &s_rr, &s_zz, &s_tt, &s_rz,
                     &plastic_strain, &temperature, &damage, &energy, &sound_speed})
       v->assign(n, 0.0);
+    viscosity_factor.assign(n, 1.0);
     part.assign(n, 0);
     fractured.assign(n, 0);
   }

@@ -76,13 +76,16 @@ TEST(Subprocess, ReadsOutputExitStatusAndStopsAProgramPastItsTimeout) {
 }
 
 // One campaign run done as a job would do it: the scene in the run's folder, `hvi run` on it with
-// its build written beside (the job script's two commands), then taken or refused.
+// its build written beside (the job script's two commands), then taken or refused. The run is
+// 4 mm at 6 km/s: at 2.5 mm this 1 mm mesh reaches a 4.8% energy error in its first 0.1 us of
+// element contact, 0.2 pp under the guard, so any change to the debris after it tipped the run
+// into error (the SPH shear limiter did: 5.4%), and the store needs a run that ends ok.
 class JobResult : public ::testing::Test {
  protected:
   void SetUp() override {
     json doc = serve_test::tiny_campaign("job-result");
     const CampaignSpec spec = campaign_from_json(doc, "", "job-result");
-    run_ = define_run(campaign_run_scene(spec, 6.0, 2.5));
+    run_ = define_run(campaign_run_scene(spec, 6.0, 4.0));
     fs::create_directories(dir_.path() / "out");
     std::ofstream(dir_.path() / "scene.json") << run_.scene.dump(2);
     const std::string hvi = HVI_BINARY;

@@ -329,18 +329,23 @@ TEST(SphVerification, AxisKeepsAUniformStateUniform) {
 // in uniaxial hoop tension, sigma_tt = sigma_eq = sigma_0, with the yield made constant (no
 // hardening, rate or heating terms) so the Cockcroft–Latham integral is closed-form: omega =
 // sigma_0 eps_p / Wc reaches 1 at eps_p = Wc / sigma_0 = 0.950, a hoop strain ln(r / R) of that
-// plus the elastic sigma_0 / E (0.004). The SPH viscosity resists the section's smooth in-plane
-// contraction (the ring thins as it stretches) with about alpha rho c h eps_dot / 2, 28 MPa at
-// the start and 10 MPa at fracture (h and v / r both fall as the ring grows), which the section
-// balances with as much in-plane tension; that adds to sigma_1 and fractures it early by 3–9% of
-// the strain. So every particle must fracture between 9% early and on time (measured: 0.911 to
-// 0.950 against 0.954), and from then on, with no strength and no tension, coast: the radial
-// velocity changes by less than 0.1% over the next 5 us (the hoop stress took 1.2 m/s per us
-// before, 0.4% in 5 us). The energy is kept within 0.1%, as for the elastic ring above (measured:
-// 2e-6). This needs the gradient correction (SphParams::gradient_correction; off in runs, where
-// intact particles are lone folded elements): with the plain sums the free surfaces drag the
-// section into tension and its outer rows fracture at about a third of the strain, which the
-// test checks too, so that the deficit the correction removes stays measured.
+// plus the elastic sigma_0 / E (0.004). The flow is isochoric (the ring thins in its section as it
+// stretches round the hoop), so Balsara's limiter (SphParams::shear_limiter) leaves the viscosity
+// almost nothing of it, and the particles fracture about the closed form: measured 0.929 to 0.977
+// against 0.954, mean 0.9539 (-0.04%). What scatter is left is the first-order error of the corrected
+// gradient at the section's free surfaces, so each particle within 5% of the closed form and their
+// mean within 1%. Without the limiter the viscosity resists the section's smooth contraction with
+// about alpha rho c h eps_dot / 2, 28 MPa at the start and 10 MPa at fracture (h and v / r both
+// fall as the ring grows), which the section balances with as much in-plane tension; that adds to
+// sigma_1 and fractures every particle early (measured 0.911 to 0.950, mean 0.931), which the test checks
+// too, so that what the limiter removes stays measured. Once fractured, with no strength and no
+// tension, the ring coasts: the radial velocity changes by less than 0.1% over the next 5 us (the
+// hoop stress took 1.2 m/s per us before, 0.4% in 5 us). The energy is kept within 0.1%, as for
+// the elastic ring above (measured: 2e-6). This needs the gradient correction
+// (SphParams::gradient_correction; off in runs, where intact particles are lone folded elements):
+// with the plain sums the free surfaces drag the section into tension and its outer rows fracture
+// at about a third of the strain, which the test checks too, so that the deficit the correction
+// removes stays measured.
 TEST(SphVerification, IntactRingFracturesAtTheCockcroftLathamStrain) {
   PartModel model = aa6061_model(EosKind::mie_gruneisen, StrengthKind::mjc);
   model.strength.jc.q1_pa = model.strength.jc.q2_pa = 0.0;
@@ -350,55 +355,76 @@ TEST(SphVerification, IntactRingFracturesAtTheCockcroftLathamStrain) {
   const double sigma0 = model.strength.jc.yield_pa, E = 2.0 * model.shear_modulus * (1.0 + 0.33);
   const double expected_strain = model.cockcroft_latham_wc / sigma0 + sigma0 / E;
   const double R = 50e-3, dx = 0.1e-3, v0 = 1500.0;
-  SphParticleStore P;
-  add_block(P, model, 0, R - 0.5e-3, R + 0.5e-3, 0.0, 1e-3, dx, v0, 0.0);
-  const int n = P.size();
-  auto mean_radius_and_speed = [&](double& r, double& v) {
-    double m = 0;
-    r = v = 0;
-    for (int i = 0; i < n; ++i) {
-      m += P.mass[i];
-      r += P.mass[i] * P.r[i];
-      v += P.mass[i] * P.vr[i];
-    }
-    r /= m;
-    v /= m;
+  SphParticleStore start;
+  add_block(start, model, 0, R - 0.5e-3, R + 0.5e-3, 0.0, 1e-3, dx, v0, 0.0);
+  const int n = start.size();
+  struct Fractures {
+    int count = 0;
+    double first = -1, last = -1, mean = 0, v_fractured = 0, v_after = 0, energy_change = 0;
+    SphParticleStore end;
   };
-  double first_strain = -1, last_strain = -1, t_fractured = -1, v_fractured = 0, v_after = 0;
-  int fractured = 0;
-  SphParams params;
-  params.gradient_correction = true;
-  const SphParticleStore start = P;
-  const SphRun run = run_sph(P, {model}, params, 80e-6, [&](double t, const SphStep& step) {
-    double r, v;
-    mean_radius_and_speed(r, v);
-    for (const SphStep::Fracture& f : step.fractures) {
-      EXPECT_EQ(f.mode, FailureMode::cockcroft_latham);
-      if (first_strain < 0) first_strain = std::log(r / R);
-      last_strain = std::log(r / R);
-    }
-    fractured += static_cast<int>(step.fractures.size());
-    if (fractured == n && t_fractured < 0) {
-      t_fractured = t;
-      v_fractured = v;
-    }
-    if (t_fractured > 0 && t < t_fractured + 5e-6) v_after = v;
-  });
-  ASSERT_TRUE(run.error.empty()) << run.error;
-  const double e0 = run.first.kinetic + run.first.internal, e1 = run.last.kinetic + run.last.internal;
-  std::printf(
-      "intact SPH ring: %d of %d particles fractured at hoop strains %.4f to %.4f, closed form %.4f; "
-      "radial speed %.1f m/s at the last fracture, %.1f m/s 5 us later; energy change %.2e\n",
-      fractured, n, first_strain, last_strain, expected_strain, v_fractured, v_after, (e1 - e0) / e0);
-  ASSERT_EQ(fractured, n);
-  EXPECT_GT(first_strain, 0.91 * expected_strain);
-  EXPECT_LT(last_strain, expected_strain);
+  auto run_ring = [&](bool shear_limiter) {
+    Fractures f;
+    SphParticleStore P = start;
+    auto mean_radius_and_speed = [&](double& r, double& v) {
+      double m = 0;
+      r = v = 0;
+      for (int i = 0; i < n; ++i) {
+        m += P.mass[i];
+        r += P.mass[i] * P.r[i];
+        v += P.mass[i] * P.vr[i];
+      }
+      r /= m;
+      v /= m;
+    };
+    double t_fractured = -1;
+    SphParams params;
+    params.gradient_correction = true;
+    params.shear_limiter = shear_limiter;
+    const SphRun run = run_sph(P, {model}, params, 80e-6, [&](double t, const SphStep& step) {
+      double r, v;
+      mean_radius_and_speed(r, v);
+      for (const SphStep::Fracture& fr : step.fractures) {
+        EXPECT_EQ(fr.mode, FailureMode::cockcroft_latham);
+        if (f.first < 0) f.first = std::log(r / R);
+        f.last = std::log(r / R);
+        f.mean += std::log(r / R) / n;
+      }
+      f.count += static_cast<int>(step.fractures.size());
+      if (f.count == n && t_fractured < 0) {
+        t_fractured = t;
+        f.v_fractured = v;
+      }
+      if (t_fractured > 0 && t < t_fractured + 5e-6) f.v_after = v;
+    });
+    EXPECT_TRUE(run.error.empty()) << run.error;
+    const double e0 = run.first.kinetic + run.first.internal, e1 = run.last.kinetic + run.last.internal;
+    f.energy_change = (e1 - e0) / e0;
+    f.end = P;
+    std::printf(
+        "intact SPH ring, shear limiter %s: %d of %d particles fractured at hoop strains %.4f to %.4f (mean %.4f), "
+        "closed form %.4f; radial speed %.1f m/s at the last fracture, %.1f m/s 5 us later; energy change %.2e\n",
+        shear_limiter ? "on" : "off", f.count, n, f.first, f.last, f.mean, expected_strain, f.v_fractured, f.v_after,
+        f.energy_change);
+    return f;
+  };
+  const Fractures limited = run_ring(true);
+  ASSERT_EQ(limited.count, n);
+  EXPECT_GT(limited.first, 0.95 * expected_strain);
+  EXPECT_LT(limited.last, 1.05 * expected_strain);
+  EXPECT_NEAR(limited.mean, expected_strain, 0.01 * expected_strain);
   for (int i = 0; i < n; ++i) {
-    EXPECT_EQ(P.s_rr[i], 0.0);
-    EXPECT_GE(P.pressure[i], 0.0);
+    EXPECT_EQ(limited.end.s_rr[i], 0.0);
+    EXPECT_GE(limited.end.pressure[i], 0.0);
   }
-  EXPECT_NEAR(v_after, v_fractured, 1e-3 * v_fractured);
-  EXPECT_LT(std::abs(e1 - e0), 1e-3 * e0);
+  EXPECT_NEAR(limited.v_after, limited.v_fractured, 1e-3 * limited.v_fractured);
+  EXPECT_LT(std::abs(limited.energy_change), 1e-3);
+
+  // The unlimited viscosity: every particle early, none more than 9% (its in-plane stress above).
+  const Fractures unlimited = run_ring(false);
+  ASSERT_EQ(unlimited.count, n);
+  EXPECT_GT(unlimited.first, 0.91 * expected_strain);
+  EXPECT_LT(unlimited.last, expected_strain);
 
   // The plain sums: the first fracture below half the closed form.
   SphParticleStore plain = start;
