@@ -74,10 +74,7 @@ RunResult run_3d(const Scene& scene, const RunOptions& options) {
   result.steps = r.steps;
   result.time = r.time;
   result.min_dt = r.min_dt;
-  result.steps_limited_by = r.steps_limited_by;
-  result.steps_over_element_cfl = r.step_ratio.steps_ratio();
-  result.steps_within_1_5_element_cfl = r.step_ratio.fraction_within_1_5();
-  result.worst_step_vs_element_cfl = r.step_ratio.worst;
+  record_step_tally(r.step_tally, result);
   result.particles = r.particles;
   result.converted_elements = r.converted.elements;
   result.converted_by_distortion = r.converted.by_distortion;

@@ -146,8 +146,7 @@ bool Simulation::step() {
   if (sph_) constraints.sph_particles = sph_->time_step_limit();
   const StepChoice next = next_time_step(constraints, dt_first_, time_step_);
   if (!next.ok()) return stop(next.error);
-  ++result_.steps_limited_by[static_cast<int>(next.limited_by)];
-  step_ratio_.add(next);
+  step_tally_.add(next);
   dt_ = next.dt;
   min_dt_ = std::min(min_dt_, dt_);
   // A run whose ledger stops balancing is stopped, never reported.
@@ -205,9 +204,7 @@ RunResult Simulation::finish() {
   result_.time = s.t;
   result_.final_dt = dt_;
   result_.min_dt = min_dt_;
-  result_.steps_over_element_cfl = step_ratio_.steps_ratio();
-  result_.steps_within_1_5_element_cfl = step_ratio_.fraction_within_1_5();
-  result_.worst_step_vs_element_cfl = step_ratio_.worst;
+  record_step_tally(step_tally_, result_);
   result_.final_energy = energy_ledger(s);
   const double scale = energy0_ > 0 ? energy0_ : 1.0;
   result_.energy_error = std::abs(result_.final_energy.total() - energy0_) / scale;

@@ -67,7 +67,7 @@ class Simulation {
   using Clock = std::chrono::steady_clock;
   Clock::time_point wall_start_, loop_start_, last_progress_;
   double t_end_ = 0, dt_ = 0, dt_first_ = 0, min_dt_ = 0;
-  StepRatioTally step_ratio_;  // the steps against the elements' own (time_step_control.hpp)
+  StepTally step_tally_;  // which constraint set each step, and the steps against the elements' own
   double energy0_ = 0, momentum0_ = 0;
   long steps_ = 0;
 };

@@ -189,8 +189,7 @@ bool Simulation3::step() {
   const StepChoice next = next_time_step(
       {update.dt_min, contact_->time_step_limit(s.nodes), particle_contact_->time_step_limit()}, dt_first_, time_step_);
   if (!next.ok()) return stop(next.error);
-  ++result_.steps_limited_by[static_cast<int>(next.limited_by)];
-  result_.step_ratio.add(next);
+  result_.step_tally.add(next);
   dt_ = next.dt;
   result_.min_dt = std::min(result_.min_dt, dt_);
   const double e = s.tally.total();

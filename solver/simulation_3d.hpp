@@ -59,10 +59,9 @@ struct RunResult3 {
   std::array<double, 3> momentum0{}, momentum{};  // kg m/s
   int particles = 0;
   ConversionCounts converted;
-  // steps whose size each constraint set (StepLimiter order: element, solid contact, particle
-  // contact, SPH): what the run's cost went to
-  std::array<long, 4> steps_limited_by{};
-  StepRatioTally step_ratio;  // the steps against the elements' own (time_step_control.hpp)
+  // which constraint set each step (what the run's cost went to), and the steps against the
+  // elements' own (time_step_control.hpp)
+  StepTally step_tally;
   double skipped_element_cycles_fraction = 0;  // element updates left out (dormant parts) / all
   std::vector<std::pair<int, double>> woken;  // (part, time) each dormant part woke
   double wall_s = 0, us_per_element_cycle = 0;

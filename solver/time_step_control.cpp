@@ -6,8 +6,16 @@
 #include <limits>
 
 #include "axisymmetric_quad.hpp"
+#include "run_result.hpp"
 
 namespace hvi {
+
+void record_step_tally(const StepTally& tally, RunResult& result) {
+  result.steps_limited_by = tally.limited_by;
+  result.steps_over_element_cfl = tally.ratio.steps_ratio();
+  result.steps_within_1_5_element_cfl = tally.ratio.fraction_within_1_5();
+  result.worst_step_vs_element_cfl = tally.ratio.worst;
+}
 
 const char* describe(StepLimiter limiter) {
   switch (limiter) {

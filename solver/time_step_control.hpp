@@ -4,6 +4,7 @@
 // limits, the SPH particles' Courant step — guarded against NaN and collapse, and capped at twice the first step (the particle
 // springs' stability bound, contact_forces.hpp). A pure reduction: it says which constraint won.
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <string>
 
@@ -11,6 +12,8 @@
 #include "state.hpp"
 
 namespace hvi {
+
+struct RunResult;
 
 struct TimeStepParams {
   double cfl_safety = 0.6;  // solver.cfl_safety
@@ -55,6 +58,22 @@ struct StepRatioTally {
   double steps_ratio() const { return element_steps > 0 ? steps / element_steps : 1.0; }
   double fraction_within_1_5() const { return steps > 0 ? static_cast<double>(within_1_5) / steps : 1.0; }
 };
+
+// A run's record of its steps, the same in both formulations: which constraint set each
+// (StepLimiter order: element, solid contact, particle contact, SPH), and the steps against the
+// elements' own.
+struct StepTally {
+  std::array<long, 4> limited_by{};
+  StepRatioTally ratio;
+  void add(const StepChoice& c) {
+    ++limited_by[static_cast<int>(c.limited_by)];
+    ratio.add(c);
+  }
+};
+
+// Copies the tally into the run's result (RunResult::steps_limited_by, the step_vs_element_cfl
+// figures).
+void record_step_tally(const StepTally& tally, RunResult& result);
 
 // The elements' stable step in the initial state (before the CFL safety factor).
 double initial_element_time_step(const State& s, const ViscosityParams& viscosity);

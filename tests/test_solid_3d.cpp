@@ -362,7 +362,7 @@ TEST(Solid3D, HypervelocityImpactQuarterModelMatchesTheAxisymmetricRun) {
       100 * (m3.hole_diameter_mm / hole2 - 1), m3.converted_pct, converted2, sim3.state().elems.size(), r3.particles,
       r3.steps, r3.wall_s, r2.wall_s, r2.steps, r3.energy_error, r2.energy_error, r3.us_per_element_cycle);
   std::printf("  3D steps limited by the elements %ld, solid contact %ld, particle contact %ld\n",
-              r3.steps_limited_by[0], r3.steps_limited_by[1], r3.steps_limited_by[2]);
+              r3.step_tally.limited_by[0], r3.step_tally.limited_by[1], r3.step_tally.limited_by[2]);
   EXPECT_NEAR(m3.residual_velocity_pct, v2, 1.0);
   EXPECT_NEAR(m3.hole_diameter_mm, hole2, 0.05 * hole2);
   // The debris cloud's front disc, by the same definition (measurements.hpp cloud_front): within
