@@ -98,6 +98,19 @@ TEST(FailureTransition, FailureFallingWithDiameterHasNoD50) {
   EXPECT_FALSE(fit.note.empty());
 }
 
+// One isolated failure among holds on both sides (the pinned monolithic grid at 0.125 mm, 0c96d6a):
+// the likelihood is greatest for an almost flat curve whose 50 % point lies far outside the grid
+// (it fitted 3e14 mm before this was caught), which locates nothing.
+TEST(FailureTransition, AnIsolatedFailureLocatesNoD50) {
+  const FailureTransition fit = fit_failure_transition(
+      {{1.225, false}, {1.25, false}, {1.275, false}, {1.3, true}, {1.325, false}, {1.35, false}, {1.375, false}});
+  EXPECT_FALSE(fit.d50_mm);
+  EXPECT_FALSE(fit.scale_mm);
+  EXPECT_NE(fit.note.find("outside the diameters run"), std::string::npos) << fit.note;
+  EXPECT_EQ(fit.reversals, 1);
+  EXPECT_EQ(fit.failures, 1);
+}
+
 // The campaign's transition-scan grid (campaign/transition_scan.hpp): n points evenly over
 // d_c (1 ± w), on the 1e-4 mm diameter grid, clamped into the bracket, each once.
 TEST(TransitionScan, GridIsEvenAroundDcOnTheDiameterGridInsideTheBracket) {
