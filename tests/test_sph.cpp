@@ -331,7 +331,7 @@ TEST(SphVerification, AxisKeepsAUniformStateUniform) {
 // sigma_0 eps_p / Wc reaches 1 at eps_p = Wc / sigma_0 = 0.950, a hoop strain ln(r / R) of that
 // plus the elastic sigma_0 / E (0.004). The flow is isochoric (the ring thins in its section as it
 // stretches round the hoop), so Balsara's limiter (SphParams::shear_limiter) leaves the viscosity
-// almost nothing of it, and the particles fracture about the closed form: measured 0.929 to 0.977
+// almost nothing of it, and the particles fracture about the closed form: measured 0.930 to 0.976
 // against 0.954, mean 0.9539 (-0.04%). What scatter is left is the first-order error of the corrected
 // gradient at the section's free surfaces, so each particle within 5% of the closed form and their
 // mean within 1%. Without the limiter the viscosity resists the section's smooth contraction with
