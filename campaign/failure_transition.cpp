@@ -102,18 +102,18 @@ FailureTransition fit_failure_transition(std::vector<TransitionPoint> points) {
     fit.note = "failure does not become more likely with the diameter on these runs";
     return fit;
   }
-  const double x50 = -a / b;
+  const double x50 = -a / b, d50 = x50 + mean;
   // A 50 % point outside the diameters run is the fit's extrapolation of a nearly flat curve (an
   // isolated failure among holds: P ~ 1/n everywhere, b -> 0, d50 -> infinity), not a place the
   // runs located: no d50.
   const double lowest = points.front().diameter_mm, highest = points.back().diameter_mm;
-  if (!(x50 + mean >= lowest && x50 + mean <= highest)) {
-    fit.note = "the runs do not locate a transition: the fitted 50 % point (" + format("%.4g", x50 + mean) +
+  if (!(d50 >= lowest && d50 <= highest)) {
+    fit.note = "the runs do not locate a transition: the fitted 50 % point (" + format("%.4g", d50) +
                " mm) lies outside the diameters run (" + format("%.4g", lowest) + "–" + format("%.4g", highest) +
                " mm)";
     return fit;
   }
-  fit.d50_mm = x50 + mean;
+  fit.d50_mm = d50;
   fit.scale_mm = 1.0 / b;
   fit.d10_mm = *fit.d50_mm - kLn9 / b;
   fit.d90_mm = *fit.d50_mm + kLn9 / b;

@@ -149,7 +149,6 @@ double initialise_sph(SphParticleStore& P, const SphMaterials& materials, const 
     P.sound_speed[i] = sound_speed(m, k, P.density[i]);
     dt = std::min(dt, params.courant * P.h[i] / (std::max(params.viscosity_linear, 1.0) * P.sound_speed[i]));
   }
-  P.viscosity_factor.resize(n, 1.0);  // SphParams::shear_limiter; a store built field by field lacks it
   work.max_mu.assign(n, 0.0);
   return dt;
 }

@@ -45,6 +45,7 @@ void add_block(SphParticleStore& P, const PartModel& model, int part, double r0,
       P.density.push_back(model.density0);
       P.part.push_back(part);
       P.fractured.push_back(0);
+      P.viscosity_factor.push_back(1.0);  // not stepped yet: full viscosity (SphParams::shear_limiter)
       P.temperature.push_back(model.strength.t_ref);
       for (auto* v : {&P.h, &P.section_radius, &P.pressure, &P.s_rr, &P.s_zz, &P.s_tt, &P.s_rz, &P.plastic_strain,
                       &P.damage, &P.energy, &P.sound_speed})
